@@ -1,0 +1,19 @@
+//! The typed model of a RenderMan Interface Bytestream: values, parameter lists, declarations, spans and the one
+//! request table that the parser, validator, writer, binary encoder and renderer all read.
+//!
+//! Architecture invariant: this crate knows nothing about bytes on the wire (no lexing, no I/O); it is the
+//! vocabulary every other crate shares.
+
+pub mod decl;
+pub mod modes;
+pub mod requests;
+pub mod span;
+pub mod table;
+pub mod value;
+
+pub use decl::{Class, DeclError, Declaration, Type};
+pub use modes::{BlockKind, BlockRole, Modes};
+pub use requests::*;
+pub use span::{Span, Spanned};
+pub use table::{lookup, ArgSpec, ArgType, RequestSpec, REQUESTS};
+pub use value::{Arg, ArgRef, BasisValue, Handle, Param, ParamList, RString, Value};

@@ -1,0 +1,405 @@
+//! The request table and the typed requests, both generated from the one list at the bottom of this file.
+//! Columns: variant = "RIB name" (required args) [optional tail] params?, modes, block role, flags.
+//! Sources: RIB-FACTS §3.1 (RISpec 3.2 catalogue), §3.4 (PRMan extensions), §4.3 (modes), §4.4 (motion table).
+
+use crate::modes::{BlockKind, BlockRole, Modes};
+use crate::table::{flags, ArgSpec, ArgType, RequestSpec};
+use crate::value::{Arg, ArgField, ArgRef, BasisValue, Handle, ParamList, RString, Value};
+
+/// Large, rare requests are boxed so that `Request` stays small to move.
+macro_rules! slot {
+    (; $t:ty) => { $t };
+    (Boxed; $t:ty) => { Box<$t> };
+}
+macro_rules! wrap {
+    (; $e:expr) => {
+        $e
+    };
+    (Boxed; $e:expr) => {
+        Box::new($e)
+    };
+}
+
+macro_rules! arg_ty {
+    (Int) => { i32 };
+    (Float) => { f32 };
+    (GroupFloat) => { f32 };
+    (Str) => { RString };
+    (Handle) => { Handle };
+    (Ints) => { Vec<i32> };
+    (Floats) => { Vec<f32> };
+    (LooseFloats) => { Vec<f32> };
+    (Strs) => { Vec<RString> };
+    (Matrix) => { [f32; 16] };
+    (Bound) => { [f32; 6] };
+    (Basis) => { BasisValue };
+}
+
+const fn arg_name(s: &'static str) -> &'static str {
+    // `type_` in Rust is `type` in the spec.
+    let b = s.as_bytes();
+    if b[b.len() - 1] == b'_' {
+        match core::str::from_utf8(b.split_at(b.len() - 1).0) {
+            Ok(s) => s,
+            Err(_) => panic!("argument name"),
+        }
+    } else {
+        s
+    }
+}
+
+macro_rules! define_requests {
+    ($( $var:ident = $name:literal ( $($a:ident : $at:ident),* ) [ $($o:ident : $ot:ident),* ] $pl:ident,
+        $modes:ident, $block:ident $(($bk:ident))?, [$($flag:ident)*] $($boxed:ident)?; )*) => {
+        $( define_requests!(@struct $var $name ($($a : $at),*) ($($o : $ot),*) $pl); )*
+
+        /// Identifies a request of the table; its discriminant is the request's index in [`REQUESTS`].
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[repr(u16)]
+        pub enum RequestId { $( $var, )* }
+
+        /// The request table.
+        pub static REQUESTS: &[RequestSpec] = &[ $(
+            RequestSpec {
+                id: RequestId::$var,
+                name: $name,
+                args: &[
+                    $( ArgSpec { name: arg_name(stringify!($a)), ty: ArgType::$at, optional: false }, )*
+                    $( ArgSpec { name: arg_name(stringify!($o)), ty: ArgType::$ot, optional: true }, )*
+                ],
+                params: define_requests!(@haspl $pl),
+                modes: Modes::$modes,
+                block: BlockRole::$block $((BlockKind::$bk))?,
+                flags: 0 $(| flags::$flag)*,
+            },
+        )* ];
+
+        /// A typed request: one variant per table entry, and a lossless variant for requests the table does not
+        /// know.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Request {
+            $( $var(slot!($($boxed)?; $var)), )*
+            Unknown(UnknownRequest),
+        }
+
+        impl Request {
+            /// The table entry, or None for an unknown request.
+            pub fn id(&self) -> ::core::option::Option<RequestId> {
+                match self {
+                    $( Request::$var(_) => Some(RequestId::$var), )*
+                    Request::Unknown(_) => None,
+                }
+            }
+
+            /// The request's keyword as written.
+            pub fn name(&self) -> &[u8] {
+                match self {
+                    $( Request::$var(_) => $name.as_bytes(), )*
+                    Request::Unknown(u) => u.name.as_bytes(),
+                }
+            }
+
+            pub fn params(&self) -> ::core::option::Option<&ParamList> {
+                match self {
+                    $( Request::$var(_r) => define_requests!(@getpl _r $pl), )*
+                    Request::Unknown(u) => Some(&u.params),
+                }
+            }
+
+            pub fn params_mut(&mut self) -> ::core::option::Option<&mut ParamList> {
+                match self {
+                    $( Request::$var(_r) => define_requests!(@getplmut _r $pl), )*
+                    Request::Unknown(u) => Some(&mut u.params),
+                }
+            }
+
+            /// Calls `f` with each positional argument present, in order, with its table entry. An unknown
+            /// request has no table entries: read its `args` directly.
+            pub fn for_each_arg<'a>(&'a self, f: impl FnMut(&'static ArgSpec, ArgRef<'a>)) {
+                match self {
+                    $( Request::$var(r) => r.for_each_arg(f), )*
+                    Request::Unknown(_) => {}
+                }
+            }
+
+            /// Builds a typed request from positional arguments in table order (optional tail arguments may be
+            /// absent) and a parameter list. Returns None when an argument does not have its table type.
+            pub fn from_parts(id: RequestId, args: impl Iterator<Item = Arg>, params: ParamList)
+                -> ::core::option::Option<Request> {
+                match id {
+                    $( RequestId::$var => $var::from_parts(args, params).map(|r| Request::$var(wrap!($($boxed)?; r))), )*
+                }
+            }
+        }
+    };
+
+    (@haspl PL) => { true };
+    (@haspl NoPL) => { false };
+    (@getpl $r:ident PL) => { Some(&$r.params) };
+    (@getpl $r:ident NoPL) => { None };
+    (@getplmut $r:ident PL) => { Some(&mut $r.params) };
+    (@getplmut $r:ident NoPL) => { None };
+
+    (@struct $var:ident $name:literal ($($a:ident : $at:ident),*) ($($o:ident : $ot:ident),*) PL) => {
+        #[doc = concat!("`", $name, "` (with a parameter list).")]
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct $var {
+            $( pub $a: arg_ty!($at), )*
+            $( pub $o: ::core::option::Option<arg_ty!($ot)>, )*
+            pub params: ParamList,
+        }
+        define_requests!(@impl $var ($($a),*) ($($o),*) params);
+    };
+    (@struct $var:ident $name:literal ($($a:ident : $at:ident),*) ($($o:ident : $ot:ident),*) NoPL) => {
+        #[doc = concat!("`", $name, "`.")]
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct $var {
+            $( pub $a: arg_ty!($at), )*
+            $( pub $o: ::core::option::Option<arg_ty!($ot)>, )*
+        }
+        define_requests!(@impl $var ($($a),*) ($($o),*));
+    };
+    (@impl $var:ident ($($a:ident),*) ($($o:ident),*) $($p:ident)?) => {
+        impl $var {
+            pub const ID: RequestId = RequestId::$var;
+
+            #[allow(unused_assignments, unused_mut, unused_variables)]
+            fn for_each_arg<'a>(&'a self, mut f: impl FnMut(&'static ArgSpec, ArgRef<'a>)) {
+                let specs = RequestId::$var.spec().args;
+                let mut i = 0;
+                $( f(&specs[i], self.$a.as_arg()); i += 1; )*
+                $( if let Some(v) = &self.$o { f(&specs[i], v.as_arg()); } i += 1; )*
+            }
+
+            #[allow(unused_mut, unused_variables)]
+            fn from_parts(mut args: impl Iterator<Item = Arg>, params: ParamList) -> ::core::option::Option<Self> {
+                $( let $a = ArgField::from_arg(args.next()?)?; )*
+                $( let $o = match args.next() { Some(a) => Some(ArgField::from_arg(a)?), None => None }; )*
+                if args.next().is_some() {
+                    return None;
+                }
+                $( let $p = params; )?
+                Some($var { $($a,)* $($o,)* $($p)? })
+            }
+        }
+    };
+}
+
+/// A request the table does not know, kept losslessly so that an unknown extension survives a round trip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnknownRequest {
+    pub name: RString,
+    /// Values before the parameter list, as written.
+    pub args: Vec<Value>,
+    pub params: ParamList,
+}
+
+impl ArchiveRecord {
+    /// `#text` comments.
+    pub const COMMENT: &'static str = "comment";
+    /// `##text` structure lines (RISpec Appendix D).
+    pub const STRUCTURE: &'static str = "structure";
+    pub fn is_structure(&self) -> bool {
+        self.type_.as_bytes() == Self::STRUCTURE.as_bytes()
+    }
+}
+
+impl Request {
+    /// The table entry for this request, or None for an unknown one.
+    pub fn spec(&self) -> ::core::option::Option<&'static RequestSpec> {
+        self.id().map(RequestId::spec)
+    }
+}
+
+define_requests! {
+    // The RIB-only version pseudo-request (§1.6).
+    Version = "version" (version: Float) [] NoPL, ANY, None, [];
+    Declare = "Declare" (name: Str, declaration: Str) [] NoPL, ANY, None, [];
+    FrameBegin = "FrameBegin" (frame: Int) [] NoPL, B, Begin(Frame), [];
+    FrameEnd = "FrameEnd" () [] NoPL, F, End(Frame), [];
+    WorldBegin = "WorldBegin" () [] NoPL, OPTION, Begin(World), [];
+    WorldEnd = "WorldEnd" () [] NoPL, W, End(World), [];
+    // Options (§4.3 "options").
+    Format = "Format" (xresolution: Int, yresolution: Int, pixelaspectratio: Float) [] NoPL, OPTION, None, [OPTION];
+    FrameAspectRatio = "FrameAspectRatio" (frameratio: Float) [] NoPL, OPTION, None, [OPTION];
+    ScreenWindow = "ScreenWindow" (left: GroupFloat, right: GroupFloat, bottom: GroupFloat, top: GroupFloat) []
+        NoPL, OPTION, None, [OPTION];
+    CropWindow = "CropWindow" (xmin: GroupFloat, xmax: GroupFloat, ymin: GroupFloat, ymax: GroupFloat) []
+        NoPL, OPTION, None, [OPTION];
+    Projection = "Projection" (name: Str) [] PL, OPTION, None, [OPTION MOTION];
+    Clipping = "Clipping" (near: Float, far: Float) [] NoPL, OPTION, None, [OPTION];
+    // RISpec binding order: point, then normal (§8 item 26).
+    ClippingPlane = "ClippingPlane" (x: Float, y: Float, z: Float, nx: Float, ny: Float, nz: Float) []
+        NoPL, OPTION, None, [OPTION];
+    // No arguments restores the pinhole camera (§3.1).
+    DepthOfField = "DepthOfField" () [fstop: Float, focallength: Float, focaldistance: Float]
+        NoPL, OPTION, None, [OPTION];
+    Shutter = "Shutter" (opentime: Float, closetime: Float) [] NoPL, OPTION, None, [OPTION];
+    PixelVariance = "PixelVariance" (variation: Float) [] NoPL, OPTION, None, [OPTION];
+    PixelSamples = "PixelSamples" (xsamples: Float, ysamples: Float) [] NoPL, OPTION, None, [OPTION];
+    PixelFilter = "PixelFilter" (filter: Str, xwidth: Float, ywidth: Float) [] NoPL, OPTION, None, [OPTION];
+    Exposure = "Exposure" (gain: Float, gamma: Float) [] NoPL, OPTION, None, [OPTION];
+    Imager = "Imager" (name: Str) [] PL, OPTION, None, [OPTION];
+    Quantize = "Quantize" (type_: Str, one: Int, min: Int, max: Int, ditheramplitude: Float) []
+        NoPL, OPTION, None, [OPTION];
+    Display = "Display" (name: Str, type_: Str, mode: Str) [] PL, OPTION, None, [OPTION];
+    Hider = "Hider" (type_: Str) [] PL, OPTION, None, [OPTION];
+    ColorSamples = "ColorSamples" (nrgb: Floats, rgbn: Floats) [] NoPL, OPTION, None, [OPTION];
+    RelativeDetail = "RelativeDetail" (relativedetail: Float) [] NoPL, OPTION, None, [OPTION];
+    RiOption = "Option" (name: Str) [] PL, OPTION, None, [OPTION];
+    // Attributes (§4.3 "attributes"); AttributeBegin is allowed before WorldBegin (§8 item 16).
+    AttributeBegin = "AttributeBegin" () [] NoPL, ATTRIBUTE, Begin(Attribute), [];
+    AttributeEnd = "AttributeEnd" () [] NoPL, A, End(Attribute), [];
+    Color = "Color" (color: LooseFloats) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Opacity = "Opacity" (color: LooseFloats) [] NoPL, ATTRIBUTE, None, [MOTION];
+    TextureCoordinates = "TextureCoordinates" (s1: GroupFloat, t1: GroupFloat, s2: GroupFloat, t2: GroupFloat,
+        s3: GroupFloat, t3: GroupFloat, s4: GroupFloat, t4: GroupFloat) [] NoPL, ATTRIBUTE, None, [];
+    LightSource = "LightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION];
+    AreaLightSource = "AreaLightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION];
+    Illuminate = "Illuminate" (light: Handle, onoff: Int) [] NoPL, ATTRIBUTE, None, [];
+    Surface = "Surface" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
+    Displacement = "Displacement" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
+    Atmosphere = "Atmosphere" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
+    Interior = "Interior" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
+    Exterior = "Exterior" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
+    ShadingRate = "ShadingRate" (size: Float) [] NoPL, ATTRIBUTE, None, [];
+    ShadingInterpolation = "ShadingInterpolation" (type_: Str) [] NoPL, ATTRIBUTE, None, [];
+    Matte = "Matte" (onoff: Int) [] NoPL, ATTRIBUTE, None, [];
+    Bound = "Bound" (xmin: GroupFloat, xmax: GroupFloat, ymin: GroupFloat, ymax: GroupFloat, zmin: GroupFloat,
+        zmax: GroupFloat) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Detail = "Detail" (xmin: GroupFloat, xmax: GroupFloat, ymin: GroupFloat, ymax: GroupFloat, zmin: GroupFloat,
+        zmax: GroupFloat) [] NoPL, ATTRIBUTE, None, [MOTION];
+    DetailRange = "DetailRange" (minvisible: GroupFloat, lowertransition: GroupFloat, uppertransition: GroupFloat,
+        maxvisible: GroupFloat) [] NoPL, ATTRIBUTE, None, [];
+    GeometricApproximation = "GeometricApproximation" (type_: Str, value: Float) [] NoPL, ATTRIBUTE, None, [];
+    Orientation = "Orientation" (orientation: Str) [] NoPL, ATTRIBUTE, None, [];
+    ReverseOrientation = "ReverseOrientation" () [] NoPL, ATTRIBUTE, None, [];
+    Sides = "Sides" (nsides: Int) [] NoPL, ATTRIBUTE, None, [];
+    Basis = "Basis" (ubasis: Basis, ustep: Int, vbasis: Basis, vstep: Int) [] NoPL, ATTRIBUTE, None, [] Boxed;
+    TrimCurve = "TrimCurve" (ncurves: Ints, order: Ints, knot: Floats, min: Floats, max: Floats, n: Ints,
+        u: Floats, v: Floats, w: Floats) [] NoPL, ATTRIBUTE, None, [] Boxed;
+    RiAttribute = "Attribute" (name: Str) [] PL, ATTRIBUTE, None, [];
+    // Transformations (§4.3 "transforms").
+    Identity = "Identity" () [] NoPL, ATTRIBUTE, None, [];
+    Transform = "Transform" (transform: Matrix) [] NoPL, ATTRIBUTE, None, [MOTION];
+    ConcatTransform = "ConcatTransform" (transform: Matrix) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Perspective = "Perspective" (fov: Float) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Translate = "Translate" (dx: Float, dy: Float, dz: Float) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Rotate = "Rotate" (angle: Float, dx: Float, dy: Float, dz: Float) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Scale = "Scale" (sx: Float, sy: Float, sz: Float) [] NoPL, ATTRIBUTE, None, [MOTION];
+    Skew = "Skew" (angle: GroupFloat, dx1: GroupFloat, dy1: GroupFloat, dz1: GroupFloat, dx2: GroupFloat,
+        dy2: GroupFloat, dz2: GroupFloat) [] NoPL, ATTRIBUTE, None, [MOTION];
+    CoordinateSystem = "CoordinateSystem" (space: Str) [] NoPL, ATTRIBUTE, None, [];
+    ScopedCoordinateSystem = "ScopedCoordinateSystem" (space: Str) [] NoPL, ATTRIBUTE, None, [EXTENSION];
+    CoordSysTransform = "CoordSysTransform" (space: Str) [] NoPL, ATTRIBUTE, None, [];
+    TransformBegin = "TransformBegin" () [] NoPL, ATTRIBUTE, Begin(Transform), [];
+    TransformEnd = "TransformEnd" () [] NoPL, T, End(Transform), [];
+    // Geometry (§4.3 "geometry"); motion per the seed's table (§4.4).
+    Polygon = "Polygon" () [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    GeneralPolygon = "GeneralPolygon" (nvertices: Ints) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    PointsPolygons = "PointsPolygons" (nvertices: Ints, vertices: Ints) [] PL, GEOMETRY, None,
+        [PRIMITIVE MOTION];
+    PointsGeneralPolygons = "PointsGeneralPolygons" (nloops: Ints, nvertices: Ints, vertices: Ints) []
+        PL, GEOMETRY, None, [PRIMITIVE MOTION] Boxed;
+    Patch = "Patch" (type_: Str) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    PatchMesh = "PatchMesh" (type_: Str, nu: Int, uwrap: Str, nv: Int, vwrap: Str) [] PL, GEOMETRY, None,
+        [PRIMITIVE MOTION] Boxed;
+    NuPatch = "NuPatch" (nu: Int, uorder: Int, uknot: Floats, umin: Float, umax: Float, nv: Int, vorder: Int,
+        vknot: Floats, vmin: Float, vmax: Float) [] PL, GEOMETRY, None, [PRIMITIVE MOTION] Boxed;
+    // The tag arrays may be left out (§8 item 9).
+    SubdivisionMesh = "SubdivisionMesh" (scheme: Str, nvertices: Ints, vertices: Ints)
+        [tags: Strs, nargs: Ints, intargs: Ints, floatargs: Floats] PL, GEOMETRY, None, [PRIMITIVE MOTION] Boxed;
+    HierarchicalSubdivisionMesh = "HierarchicalSubdivisionMesh" (scheme: Str, nvertices: Ints, vertices: Ints,
+        tags: Strs, nargs: Ints, intargs: Ints, floatargs: Floats, stringargs: Strs) []
+        PL, GEOMETRY, None, [PRIMITIVE EXTENSION] Boxed;
+    Sphere = "Sphere" (radius: GroupFloat, zmin: GroupFloat, zmax: GroupFloat, thetamax: GroupFloat) []
+        PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Cone = "Cone" (height: GroupFloat, radius: GroupFloat, thetamax: GroupFloat) [] PL, GEOMETRY, None,
+        [PRIMITIVE MOTION];
+    Cylinder = "Cylinder" (radius: GroupFloat, zmin: GroupFloat, zmax: GroupFloat, thetamax: GroupFloat) []
+        PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Hyperboloid = "Hyperboloid" (x1: GroupFloat, y1: GroupFloat, z1: GroupFloat, x2: GroupFloat, y2: GroupFloat,
+        z2: GroupFloat, thetamax: GroupFloat) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Paraboloid = "Paraboloid" (rmax: GroupFloat, zmin: GroupFloat, zmax: GroupFloat, thetamax: GroupFloat) []
+        PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Disk = "Disk" (height: GroupFloat, radius: GroupFloat, thetamax: GroupFloat) [] PL, GEOMETRY, None,
+        [PRIMITIVE MOTION];
+    Torus = "Torus" (majorradius: GroupFloat, minorradius: GroupFloat, phimin: GroupFloat, phimax: GroupFloat,
+        thetamax: GroupFloat) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Points = "Points" () [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Curves = "Curves" (type_: Str, nvertices: Ints, wrap: Str) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    // `[code]` comes before the floats, against RISpec's typo (§8 item 11); strings may be left out (§8 item 9).
+    Blobby = "Blobby" (nleaf: Int, code: Ints, floats: Floats) [strings: Strs] PL, GEOMETRY, None,
+        [PRIMITIVE MOTION] Boxed;
+    Procedural = "Procedural" (subdivfunc: Str, args: Strs, bound: Bound) [] NoPL, GEOMETRY, None, [PRIMITIVE];
+    Procedural2 = "Procedural2" (subdivfunc: Str, boundfunc: Str) [] PL, GEOMETRY, None, [PRIMITIVE EXTENSION];
+    Geometry = "Geometry" (type_: Str) [] PL, GEOMETRY, None, [PRIMITIVE];
+    Volume = "Volume" (type_: Str, bound: Bound, dimensions: Ints) [] PL, GEOMETRY, None,
+        [PRIMITIVE EXTENSION];
+    SolidBegin = "SolidBegin" (operation: Str) [] NoPL, GEOMETRY, Begin(Solid), [];
+    SolidEnd = "SolidEnd" () [] NoPL, S, End(Solid), [];
+    // Parameter lists on objects are PRMan's (RifFilter v11).
+    ObjectBegin = "ObjectBegin" (handle: Handle) [] PL, LIGHT, Begin(Object), [];
+    ObjectEnd = "ObjectEnd" () [] NoPL, OB, End(Object), [];
+    ObjectInstance = "ObjectInstance" (handle: Handle) [] PL, GEOMETRY, None, [PRIMITIVE];
+    MotionBegin = "MotionBegin" (times: Floats) [] NoPL, ATTRIBUTE, Begin(Motion), [];
+    MotionEnd = "MotionEnd" () [] NoPL, M, End(Motion), [];
+    // Texture making (§4.3: options).
+    MakeTexture = "MakeTexture" (picturename: Str, texturename: Str, swrap: Str, twrap: Str, filter: Str,
+        swidth: Float, twidth: Float) [] PL, OPTION, None, [] Boxed;
+    MakeBump = "MakeBump" (picturename: Str, texturename: Str, swrap: Str, twrap: Str, filter: Str,
+        swidth: Float, twidth: Float) [] PL, OPTION, None, [EXTENSION] Boxed;
+    MakeLatLongEnvironment = "MakeLatLongEnvironment" (picturename: Str, texturename: Str, filter: Str,
+        swidth: Float, twidth: Float) [] PL, OPTION, None, [] Boxed;
+    MakeCubeFaceEnvironment = "MakeCubeFaceEnvironment" (px: Str, nx: Str, py: Str, ny: Str, pz: Str, nz: Str,
+        texturename: Str, fov: Float, filter: Str, swidth: Float, twidth: Float) [] PL, OPTION, None, [] Boxed;
+    MakeShadow = "MakeShadow" (picturename: Str, texturename: Str) [] PL, OPTION, None, [];
+    MakeOcclusion = "MakeOcclusion" (picturenames: Strs, shadowname: Str) [] PL, OPTION, None, [EXTENSION];
+    MakeBrickMap = "MakeBrickMap" (ptcnames: Strs, bkmname: Str) [] PL, OPTION, None, [EXTENSION];
+    ErrorHandler = "ErrorHandler" (handler: Str) [] NoPL, ANY, None, [];
+    ReadArchive = "ReadArchive" (filename: Str) [] PL, ANY, None, [];
+    // RIB form: `#text` (type "comment") and `##text` (type "structure") lines (§1.2).
+    ArchiveRecord = "ArchiveRecord" (type_: Str, text: Str) [] NoPL, ANY, None, [NO_BINDING];
+    Deformation = "Deformation" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    // PRMan extensions (§3.4).
+    Resource = "Resource" (handle: Str, type_: Str) [] PL, ANY, None, [EXTENSION];
+    ResourceBegin = "ResourceBegin" () [] NoPL, ANY, Begin(Resource), [EXTENSION];
+    ResourceEnd = "ResourceEnd" () [] NoPL, ANY, End(Resource), [EXTENSION];
+    ArchiveBegin = "ArchiveBegin" (name: Str) [] PL, ANY, Begin(Archive), [EXTENSION];
+    ArchiveEnd = "ArchiveEnd" () [] NoPL, ANY, End(Archive), [EXTENSION];
+    IfBegin = "IfBegin" (condition: Str) [] PL, ANY, Begin(If), [EXTENSION];
+    ElseIf = "ElseIf" (condition: Str) [] PL, ANY, Middle(If), [EXTENSION];
+    Else = "Else" () [] NoPL, ANY, Middle(If), [EXTENSION];
+    IfEnd = "IfEnd" () [] NoPL, ANY, End(If), [EXTENSION];
+    DisplayChannel = "DisplayChannel" (channel: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    Camera = "Camera" (name: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    PixelSampleImager = "PixelSampleImager" (name: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    PixelFidelity = "PixelFidelity" (variation: Float) [] NoPL, OPTION, None, [OPTION EXTENSION];
+    VolumePixelSamples = "VolumePixelSamples" (xsamples: Float, ysamples: Float) [] NoPL, OPTION, None,
+        [OPTION EXTENSION];
+    Integrator = "Integrator" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    DisplayFilter = "DisplayFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    SampleFilter = "SampleFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
+    Shader = "Shader" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    Bxdf = "Bxdf" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    Pattern = "Pattern" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    Light = "Light" (name: Str, handle: Str) [] PL, LIGHT, None, [EXTENSION];
+    LightFilter = "LightFilter" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    Displace = "Displace" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    EnableLightFilter = "EnableLightFilter" (light: Handle, filter: Str, onoff: Int) [] NoPL, ATTRIBUTE, None,
+        [EXTENSION];
+    VPSurface = "VPSurface" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    VPInterior = "VPInterior" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    VPAtmosphere = "VPAtmosphere" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    ShaderLayer = "ShaderLayer" (type_: Str, name: Str, layername: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    ConnectShaderLayers = "ConnectShaderLayers" (type_: Str, layer1: Str, variable1: Str, layer2: Str,
+        variable2: Str) [] NoPL, ATTRIBUTE, None, [EXTENSION] Boxed;
+    GeometricRepresentation = "GeometricRepresentation" (type_: Str) [] NoPL, ATTRIBUTE, None, [EXTENSION];
+    System = "System" (command: Str) [] NoPL, ANY, None, [EXTENSION];
+    EditBegin = "EditBegin" (name: Str) [] PL, ANY, None, [EXTENSION];
+    EditEnd = "EditEnd" () [] NoPL, ANY, None, [EXTENSION];
+    EditAttributeBegin = "EditAttributeBegin" (name: Str) [] NoPL, ANY, None, [EXTENSION];
+    EditAttributeEnd = "EditAttributeEnd" () [] NoPL, ANY, None, [EXTENSION];
+    EditWorldBegin = "EditWorldBegin" (name: Str) [] PL, ANY, None, [EXTENSION];
+    EditWorldEnd = "EditWorldEnd" () [] NoPL, ANY, None, [EXTENSION];
+}

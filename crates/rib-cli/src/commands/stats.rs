@@ -1,0 +1,185 @@
+use crate::input::Input;
+use crate::json::push_str;
+use crate::ExitStatus;
+use rib_ast::{ArgRef, Request, RequestId, REQUESTS};
+use rib_lexer::Parser;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// What `rib stats` counts for one input.
+#[derive(Default)]
+pub struct Stats {
+    pub bytes: u64,
+    pub requests: u64,
+    pub frames: u64,
+    pub primitives: u64,
+    pub values: u64,
+    pub errors: u64,
+    by_id: Vec<u64>,
+    unknown: BTreeMap<String, u64>,
+}
+
+impl Stats {
+    fn new() -> Self {
+        Stats {
+            by_id: vec![0; REQUESTS.len()],
+            ..Default::default()
+        }
+    }
+
+    fn add(&mut self, r: &Request) {
+        self.requests += 1;
+        match r.id() {
+            Some(id) => {
+                self.by_id[id as usize] += 1;
+                if id == RequestId::FrameBegin {
+                    self.frames += 1;
+                }
+                if id.spec().is_primitive() {
+                    self.primitives += 1;
+                }
+            }
+            None => {
+                *self
+                    .unknown
+                    .entry(String::from_utf8_lossy(r.name()).into_owned())
+                    .or_default() += 1
+            }
+        }
+        let mut n = 0u64;
+        r.for_each_arg(|_, a| {
+            n += match a {
+                ArgRef::Ints(v) => v.len() as u64,
+                ArgRef::Floats(v) => v.len() as u64,
+                ArgRef::Strs(v) => v.len() as u64,
+                ArgRef::Matrix(_) => 16,
+                ArgRef::Bound(_) => 6,
+                _ => 1,
+            }
+        });
+        if let Request::Unknown(u) = r {
+            n += u.args.iter().map(|v| v.len() as u64).sum::<u64>();
+        }
+        if let Some(p) = r.params() {
+            n += p.iter().map(|p| p.value.len() as u64).sum::<u64>();
+        }
+        self.values += n;
+    }
+
+    /// Counts by request name, most frequent first, then by name.
+    pub fn by_request(&self) -> Vec<(String, u64)> {
+        let mut v: Vec<(String, u64)> = REQUESTS
+            .iter()
+            .zip(&self.by_id)
+            .filter(|(_, &n)| n > 0)
+            .map(|(s, &n)| (s.name.to_string(), n))
+            .chain(
+                self.unknown
+                    .iter()
+                    .map(|(k, &n)| (format!("{k} (unknown)"), n)),
+            )
+            .collect();
+        v.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+        v
+    }
+}
+
+/// `rib stats`: counts per input, as a table or one JSON array, on `out`; errors on `err`.
+pub fn run(
+    inputs: impl IntoIterator<Item = io::Result<Input>>,
+    as_json: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> ExitStatus {
+    let mut status = ExitStatus::Clean;
+    let mut all = Vec::new();
+    for inp in inputs {
+        let inp = match inp {
+            Ok(i) => i,
+            Err(e) => {
+                let _ = writeln!(err, "rib: {e}");
+                status = ExitStatus::Trouble;
+                continue;
+            }
+        };
+        let mut st = Stats::new();
+        let mut parser = Parser::new(inp.reader);
+        for item in parser.by_ref() {
+            match item {
+                Ok(r) => st.add(&r.value),
+                Err(e) => {
+                    super::report(err, &inp.name, &e);
+                    st.errors += 1;
+                    status = status.max(ExitStatus::Errors);
+                }
+            }
+        }
+        st.bytes = parser.offset();
+        all.push((inp.name, st));
+    }
+    let text = if as_json {
+        to_json(&all)
+    } else {
+        to_table(&all)
+    };
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        if e.kind() != io::ErrorKind::BrokenPipe {
+            let _ = writeln!(err, "rib: writing output: {e}");
+            return ExitStatus::Trouble;
+        }
+    }
+    status
+}
+
+fn to_json(all: &[(String, Stats)]) -> String {
+    let mut out = String::from("[");
+    for (i, (name, st)) in all.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push_str("{\"file\":");
+        push_str(&mut out, name);
+        let _ = write!(
+            out,
+            ",\"bytes\":{},\"requests\":{},\"frames\":{},\"primitives\":{},\"values\":{},\"errors\":{},\"by_request\":{{",
+            st.bytes, st.requests, st.frames, st.primitives, st.values, st.errors
+        );
+        for (k, (name, n)) in st.by_request().iter().enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            push_str(&mut out, name);
+            let _ = write!(out, ":{n}");
+        }
+        out.push_str("}}");
+    }
+    out.push_str("]\n");
+    out
+}
+
+fn to_table(all: &[(String, Stats)]) -> String {
+    let mut out = String::new();
+    for (i, (name, st)) in all.iter().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        let _ = writeln!(out, "{name}");
+        for (label, n) in [
+            ("bytes", st.bytes),
+            ("requests", st.requests),
+            ("frames", st.frames),
+            ("primitives", st.primitives),
+            ("values", st.values),
+            ("errors", st.errors),
+        ] {
+            let _ = writeln!(out, "  {label:<11} {n:>12}");
+        }
+        let rows = st.by_request();
+        let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
+        for (name, n) in rows {
+            let _ = writeln!(out, "    {name:<w$}  {n:>10}");
+        }
+    }
+    out
+}

@@ -1,0 +1,81 @@
+//! Parse speed on the output of `../shared/bench/gen_big.py 200000` (issue 2's target: at least 500 MB/s),
+//! next to a plain byte scan of the same buffer. Run: `cargo bench -p rib-lexer --bench parse`.
+//! The file is read from `$RIB_BENCH_FILE`, else `bench-data/big.rib` (written by gen_big.py when missing).
+
+use divan::counter::BytesCount;
+use divan::Bencher;
+use rib_lexer::Parser;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+fn input() -> &'static [u8] {
+    static DATA: OnceLock<Vec<u8>> = OnceLock::new();
+    DATA.get_or_init(|| {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let path = std::env::var_os("RIB_BENCH_FILE")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| root.join("bench-data/big.rib"));
+        if !path.exists() {
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            let status = std::process::Command::new("python3")
+                .arg(root.join("../shared/bench/gen_big.py"))
+                .arg("200000")
+                .arg(&path)
+                .status()
+                .expect("python3 for gen_big.py");
+            assert!(status.success(), "gen_big.py failed");
+        }
+        std::fs::read(&path).unwrap()
+    })
+}
+
+fn main() {
+    divan::main();
+}
+
+/// The floor: touch every byte once (count line feeds).
+#[divan::bench(sample_count = 10)]
+fn byte_scan(b: Bencher) {
+    let data = input();
+    b.counter(BytesCount::of_slice(data))
+        .bench(|| data.iter().filter(|&&c| c == b'\n').count());
+}
+
+/// The typed parse: every request built, then dropped (what `rib stats` does minus counting).
+#[divan::bench(sample_count = 10)]
+fn parse(b: Bencher) {
+    let data = input();
+    b.counter(BytesCount::of_slice(data)).bench(|| {
+        let mut n = 0usize;
+        for item in Parser::from_bytes(divan::black_box(data)) {
+            n += item.is_ok() as usize;
+        }
+        n
+    });
+}
+
+/// Numbers alone: 4M reals spelled like gen_big.py's (`%.5f`), through the lexer's array loop.
+#[divan::bench(sample_count = 10)]
+fn number_run(b: Bencher) {
+    static NUMS: OnceLock<Vec<u8>> = OnceLock::new();
+    let data = NUMS.get_or_init(|| {
+        let mut s = String::new();
+        let mut x = 12345u64;
+        for _ in 0..4_000_000 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = (x >> 11) as f64 / (1u64 << 53) as f64 * 12.0 - 6.0;
+            s.push_str(&format!("{v:.5} "));
+        }
+        s.push(']');
+        s.into_bytes()
+    });
+    b.counter(BytesCount::of_slice(data)).bench(|| {
+        let mut lx = rib_lexer::lexer::Lexer::new();
+        let mut nums = rib_lexer::lexer::Numbers::default();
+        nums.floats.reserve(4_000_000);
+        lx.number_run(divan::black_box(data), 0, 0, true, &mut nums);
+        nums.floats.len()
+    });
+}

@@ -1,0 +1,884 @@
+//! The ASCII token scanner (RIB-FACTS §1). It works on a byte window and never allocates per token: names are
+//! ranges of the window, numbers are values, and a string's decoded bytes land in one reused buffer.
+//! It never prints and never builds messages; the parser turns its facts into diagnostics.
+
+/// What a token is. Text of names and comments is the window range `start..end` (comments without `#`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TokenKind {
+    Name,
+    Int(i32),
+    Float(f32),
+    /// A string; its decoded bytes are in [`Lexer::string`].
+    Str,
+    LBracket,
+    RBracket,
+    /// `#text` (§1.2).
+    Comment,
+    /// `##text` (§1.2).
+    Structure,
+    Error(LexError),
+    /// The end of input (never in a [`Token`] from [`Lexer::next`]; the parser's marker).
+    Eof,
+}
+
+/// Facts about malformed input, as tokens (rustc_lexer style).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LexError {
+    /// `.`, `-`, `1e`, `01a3` (§1.3 "invalid").
+    InvalidNumber,
+    /// An integer literal outside i32 (§1.3 "Overflow": never wrap).
+    IntOverflow,
+    /// A string with no closing quote before the end of input.
+    UnterminatedString,
+    /// A control byte outside any token.
+    UnexpectedByte(u8),
+    /// A byte >= 0x80 at a token boundary: a binary token (§2.1), which this lexer does not decode.
+    BinaryToken(u8),
+}
+
+/// A token: its kind, its range in the current window, and where it starts (1-based line and byte column).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Token {
+    pub kind: TokenKind,
+    pub start: usize,
+    pub end: usize,
+    pub line: u32,
+    pub col: u32,
+}
+
+/// The numbers of one array being read: integers until the first real, then all as reals (§1.5).
+#[derive(Debug, Default)]
+pub struct Numbers {
+    pub ints: Vec<i32>,
+    pub floats: Vec<f32>,
+    /// Whether a real has been seen (the values are in `floats`).
+    pub real: bool,
+}
+
+impl Numbers {
+    pub fn clear(&mut self) {
+        self.ints.clear();
+        self.floats.clear();
+        self.real = false;
+    }
+    pub fn push_int(&mut self, v: i32) {
+        if self.real {
+            self.floats.push(v as f32);
+        } else {
+            self.ints.push(v);
+        }
+    }
+    pub fn push_float(&mut self, v: f32) {
+        if !self.real {
+            self.real = true;
+            self.floats.extend(self.ints.iter().map(|&i| i as f32));
+            self.ints.clear();
+        }
+        self.floats.push(v);
+    }
+    pub fn is_empty(&self) -> bool {
+        self.ints.is_empty() && self.floats.is_empty()
+    }
+}
+
+/// Result of asking for the next token.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Lexed {
+    Token(Token),
+    /// The window ends inside a token: refill and ask again from `resume` (whitespace before it is consumed).
+    NeedMore {
+        resume: usize,
+    },
+    Eof,
+}
+
+/// Scanner state that outlives one window: line tracking and the string buffer.
+#[derive(Debug)]
+pub struct Lexer {
+    /// Decoded bytes of the last string token.
+    pub string: Vec<u8>,
+    line: u32,
+    /// Absolute offset of the first byte of the current line.
+    line_start: u64,
+}
+
+impl Default for Lexer {
+    fn default() -> Self {
+        Lexer {
+            string: Vec::new(),
+            line: 1,
+            line_start: 0,
+        }
+    }
+}
+
+/// A byte that may stand in a request name (§1.8 NAME).
+#[inline]
+pub fn is_name_byte(b: u8) -> bool {
+    (0x21..=0x7e).contains(&b) && !matches!(b, b'"' | b'#' | b'[' | b']')
+}
+
+const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
+
+impl Lexer {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Line and column of an absolute offset on the current line or later on it (used for end-of-input).
+    pub fn position(&self, abs: u64) -> (u32, u32) {
+        (self.line, (abs.saturating_sub(self.line_start) + 1) as u32)
+    }
+
+    /// Scans the next token of `buf[pos..]`. `base` is the absolute offset of `buf[0]`; `eof` says that no
+    /// bytes follow the window.
+    #[inline(always)]
+    pub fn next(&mut self, buf: &[u8], base: u64, mut pos: usize, eof: bool) -> Lexed {
+        // Whitespace, counting lines: LF, CRLF and a lone CR each end a line.
+        loop {
+            let Some(&b) = buf.get(pos) else {
+                return if eof {
+                    Lexed::Eof
+                } else {
+                    Lexed::NeedMore { resume: pos }
+                };
+            };
+            match b {
+                // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED;
+                // we chose lenience).
+                b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
+                b'\n' => {
+                    pos += 1;
+                    self.line += 1;
+                    self.line_start = base + pos as u64;
+                }
+                b'\r' => {
+                    match buf.get(pos + 1) {
+                        Some(b'\n') => {}
+                        None if !eof => return Lexed::NeedMore { resume: pos },
+                        _ => {
+                            self.line += 1;
+                            self.line_start = base + pos as u64 + 1;
+                        }
+                    }
+                    pos += 1;
+                }
+                _ => break,
+            }
+        }
+        let start = pos;
+        let b = buf[pos];
+        let kind_end = match b {
+            b'[' => Some((TokenKind::LBracket, pos + 1)),
+            b']' => Some((TokenKind::RBracket, pos + 1)),
+            b'"' => self.string(buf, pos, eof),
+            b'#' => comment(buf, pos, eof),
+            b'0'..=b'9' | b'+' | b'-' | b'.' => number(buf, pos, eof),
+            0x80..=0xff => Some((TokenKind::Error(LexError::BinaryToken(b)), pos + 1)),
+            _ if is_name_byte(b) => {
+                let mut e = pos + 1;
+                while e < buf.len() && is_name_byte(buf[e]) {
+                    e += 1;
+                }
+                if e == buf.len() && !eof {
+                    None
+                } else {
+                    Some((TokenKind::Name, e))
+                }
+            }
+            _ => Some((TokenKind::Error(LexError::UnexpectedByte(b)), pos + 1)),
+        };
+        let Some((kind, end)) = kind_end else {
+            return Lexed::NeedMore { resume: start };
+        };
+        let tok = Token {
+            kind,
+            start,
+            end,
+            line: self.line,
+            col: (base + start as u64 - self.line_start + 1) as u32,
+        };
+        if kind == TokenKind::Str {
+            // Line breaks inside the string, counted once the string is complete.
+            self.count_lines(&buf[start..end], base + start as u64);
+        }
+        Lexed::Token(tok)
+    }
+
+    /// The hot loop of numeric arrays: scans whitespace and numbers from `pos`, appending integers to `ints`
+    /// until the first real, then everything to `floats` (§1.5: one real makes the array real). Stops, with
+    /// the whitespace before it consumed, at anything else, at an invalid number, or where the window ends
+    /// inside a number. Returns the stop position and the end of the last number taken.
+    pub fn number_run(
+        &mut self,
+        buf: &[u8],
+        base: u64,
+        mut pos: usize,
+        eof: bool,
+        out: &mut Numbers,
+    ) -> (usize, Option<usize>) {
+        let Numbers { ints, floats, real } = out;
+        let mut last = None;
+        loop {
+            // The common case, with no bounds checks: `-1.23456 ` with 32 bytes of window to spare.
+            while let Some(w) = buf.get(pos..pos + 32) {
+                let mut j = 0;
+                while j < 8 && w[j] == b' ' {
+                    j += 1;
+                }
+                let neg = w[j] == b'-';
+                let mut k = j + (neg as usize | (w[j] == b'+') as usize);
+                let d0 = k;
+                let mut mant: u64 = 0;
+                while k < 18 && w[k].is_ascii_digit() {
+                    mant = mant * 10 + (w[k] - b'0') as u64;
+                    k += 1;
+                }
+                let int_digits = k - d0;
+                if w[k] != b'.' {
+                    // An integer, or not a plain number at all: the general way.
+                    break;
+                }
+                k += 1;
+                let f0 = k;
+                while k < 28 && w[k].is_ascii_digit() {
+                    mant = mant * 10 + (w[k] - b'0') as u64;
+                    k += 1;
+                }
+                let frac = k - f0;
+                if frac > 8
+                    || int_digits + frac == 0
+                    || int_digits + frac > 15
+                    || !matches!(w[k], b' ' | b']' | b'\n')
+                {
+                    break;
+                }
+                let x = mant as f64 * INV10[frac];
+                if (x.to_bits() & 0x1fff_ffff).wrapping_sub(0x1000_0000 - 8) <= 16 {
+                    break;
+                }
+                if !*real {
+                    *real = true;
+                    floats.extend(ints.iter().map(|&i| i as f32));
+                    ints.clear();
+                }
+                floats.push(f32::from_bits((x as f32).to_bits() | ((neg as u32) << 31)));
+                pos += k;
+                last = Some(pos);
+            }
+            let Some(&b) = buf.get(pos) else {
+                return (pos, last);
+            };
+            match b {
+                b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
+                b'\n' => {
+                    pos += 1;
+                    self.line += 1;
+                    self.line_start = base + pos as u64;
+                }
+                b'\r' => {
+                    match buf.get(pos + 1) {
+                        Some(b'\n') => {}
+                        None if !eof => return (pos, last),
+                        _ => {
+                            self.line += 1;
+                            self.line_start = base + pos as u64 + 1;
+                        }
+                    }
+                    pos += 1;
+                }
+                b'0'..=b'9' | b'+' | b'-' | b'.' => match number(buf, pos, eof) {
+                    Some((TokenKind::Float(v), end)) => {
+                        if !*real {
+                            *real = true;
+                            floats.extend(ints.iter().map(|&i| i as f32));
+                            ints.clear();
+                        }
+                        floats.push(v);
+                        pos = end;
+                        last = Some(end);
+                    }
+                    Some((TokenKind::Int(v), end)) => {
+                        if *real {
+                            floats.push(v as f32);
+                        } else {
+                            ints.push(v);
+                        }
+                        pos = end;
+                        last = Some(end);
+                    }
+                    _ => return (pos, last),
+                },
+                _ => return (pos, last),
+            }
+        }
+    }
+
+    fn count_lines(&mut self, s: &[u8], abs: u64) {
+        for i in memchr::memchr2_iter(b'\n', b'\r', s) {
+            if s[i] == b'\r' && s.get(i + 1) == Some(&b'\n') {
+                continue;
+            }
+            self.line += 1;
+            self.line_start = abs + i as u64 + 1;
+        }
+    }
+
+    /// A string token (§1.4): escapes, octal, line continuation; raw CR and CRLF become LF, as Aqsis and C text
+    /// streams read them.
+    fn string(&mut self, buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
+        let out = &mut self.string;
+        out.clear();
+        let mut i = start + 1;
+        loop {
+            let Some(j) = memchr::memchr3(b'"', b'\\', b'\r', &buf[i..]) else {
+                return if eof {
+                    Some((TokenKind::Error(LexError::UnterminatedString), buf.len()))
+                } else {
+                    None
+                };
+            };
+            let j = i + j;
+            out.extend_from_slice(&buf[i..j]);
+            match buf[j] {
+                b'"' => return Some((TokenKind::Str, j + 1)),
+                b'\r' => {
+                    out.push(b'\n');
+                    i = j + 1;
+                    match buf.get(i) {
+                        Some(b'\n') => i += 1,
+                        None if !eof => return None,
+                        _ => {}
+                    }
+                }
+                _ => {
+                    // Backslash escape.
+                    let Some(&c) = buf.get(j + 1) else {
+                        return if eof {
+                            Some((TokenKind::Error(LexError::UnterminatedString), buf.len()))
+                        } else {
+                            None
+                        };
+                    };
+                    i = j + 2;
+                    match c {
+                        b'n' => out.push(b'\n'),
+                        b'r' => out.push(b'\r'),
+                        b't' => out.push(b'\t'),
+                        b'b' => out.push(0x08),
+                        b'f' => out.push(0x0c),
+                        b'0'..=b'7' => {
+                            // 1 to 3 octal digits; 8 and 9 end the sequence. A value over 0377 keeps its low 8
+                            // bits (the spec says nothing; C compilers do the same).
+                            let mut v: u32 = (c - b'0') as u32;
+                            let mut k = 0;
+                            while k < 2 {
+                                match buf.get(i) {
+                                    Some(&d @ b'0'..=b'7') => {
+                                        v = v * 8 + (d - b'0') as u32;
+                                        i += 1;
+                                        k += 1;
+                                    }
+                                    None if !eof => return None,
+                                    _ => break,
+                                }
+                            }
+                            out.push(v as u8);
+                        }
+                        b'\n' => {}
+                        b'\r' => match buf.get(i) {
+                            Some(b'\n') => i += 1,
+                            None if !eof => return None,
+                            _ => {}
+                        },
+                        // `\\`, `\"`, and any other character: the backslash is dropped.
+                        other => out.push(other),
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn comment(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
+    let end = match memchr::memchr2(b'\n', b'\r', &buf[start..]) {
+        Some(j) => start + j,
+        None if eof => buf.len(),
+        None => return None,
+    };
+    if buf.get(start + 1) == Some(&b'#') {
+        Some((TokenKind::Structure, end))
+    } else {
+        Some((TokenKind::Comment, end))
+    }
+}
+
+/// A number (§1.3): int or real by spelling. Returns None when the window ends inside it.
+#[inline(always)]
+fn number(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
+    // Fast path for the common spellings `-12`, `3.25`, `-.5`: at most 8 digits on each side of the point, no
+    // exponent, followed by a delimiter. Everything else goes the general way.
+    // Signs are random in real data: step over them without a branch.
+    let neg = buf[start] == b'-';
+    let mut i = start + (neg as usize | (buf[start] == b'+') as usize);
+    let mut mant: u64 = 0;
+    let d0 = i;
+    while i < buf.len() && buf[i].is_ascii_digit() {
+        mant = mant.wrapping_mul(10).wrapping_add((buf[i] - b'0') as u64);
+        i += 1;
+    }
+    let mut ndig = i - d0;
+    let mut frac = 0usize;
+    let mut real = false;
+    if i < buf.len() && buf[i] == b'.' {
+        real = true;
+        i += 1;
+        let f0 = i;
+        while i < buf.len() && buf[i].is_ascii_digit() {
+            mant = mant.wrapping_mul(10).wrapping_add((buf[i] - b'0') as u64);
+            i += 1;
+        }
+        frac = i - f0;
+        ndig += frac;
+        if frac > 8 {
+            return number_general(buf, start, eof);
+        }
+    }
+    if i < buf.len() && ndig > 0 && ndig <= 19 && !is_name_byte_not_sign(buf[i]) {
+        if !real {
+            if mant <= (1u64 << 31) - (!neg as u64) {
+                let v = if neg {
+                    (mant as i64).wrapping_neg()
+                } else {
+                    mant as i64
+                };
+                return Some((TokenKind::Int(v as i32), i));
+            }
+        } else if ndig <= 15 {
+            // mant < 2^50 is exact in f64; the product with the f64 reciprocal is within 2 ulps of the true
+            // quotient, so rounding it to f32 is correct unless it lies next to an f32 rounding midpoint, where
+            // the general (correctly rounded) path decides.
+            let x = mant as f64 * INV10[frac];
+            let low = x.to_bits() & 0x1fff_ffff;
+            if low.wrapping_sub(0x1000_0000 - 8) > 16 {
+                let v = f32::from_bits((x as f32).to_bits() | ((neg as u32) << 31));
+                return Some((TokenKind::Float(v), i));
+            }
+        }
+    }
+    number_general(buf, start, eof)
+}
+
+const INV10: [f64; 9] = [1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+/// A byte that would continue a number's word: a name byte other than a sign or a point.
+#[inline(always)]
+fn is_name_byte_not_sign(b: u8) -> bool {
+    is_name_byte(b) && !matches!(b, b'+' | b'-' | b'.')
+}
+
+#[inline(never)]
+fn number_general(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
+    let mut i = start;
+    let neg = buf[i] == b'-';
+    if buf[i] == b'-' || buf[i] == b'+' {
+        i += 1;
+    }
+    let mut mant: u64 = 0;
+    let mut sig = 0u32; // significant digits in `mant`
+    let mut dropped = 0i32; // integer digits past 19 significant ones
+    let mut digits = 0u32;
+    while let Some(&d) = buf.get(i) {
+        if !d.is_ascii_digit() {
+            break;
+        }
+        if sig < 19 {
+            mant = mant * 10 + (d - b'0') as u64;
+            if mant != 0 {
+                sig += 1;
+            }
+        } else {
+            dropped += 1;
+        }
+        digits += 1;
+        i += 1;
+    }
+    let mut is_real = false;
+    let mut frac = 0i32;
+    if buf.get(i) == Some(&b'.') {
+        is_real = true;
+        i += 1;
+        while let Some(&d) = buf.get(i) {
+            if !d.is_ascii_digit() {
+                break;
+            }
+            if sig < 19 {
+                mant = mant * 10 + (d - b'0') as u64;
+                if mant != 0 {
+                    sig += 1;
+                }
+                frac += 1;
+            }
+            digits += 1;
+            i += 1;
+        }
+    }
+    let mut exp: i32 = 0;
+    let mut bad = digits == 0;
+    if matches!(buf.get(i), Some(b'e' | b'E')) && digits > 0 {
+        is_real = true;
+        i += 1;
+        let mut eneg = false;
+        if matches!(buf.get(i), Some(b'+' | b'-')) {
+            eneg = buf[i] == b'-';
+            i += 1;
+        }
+        let mut ed = 0;
+        while let Some(&d) = buf.get(i) {
+            if !d.is_ascii_digit() {
+                break;
+            }
+            exp = exp.saturating_mul(10).saturating_add((d - b'0') as i32);
+            ed += 1;
+            i += 1;
+        }
+        if ed == 0 {
+            bad = true;
+        }
+        if eneg {
+            exp = -exp;
+        }
+    }
+    if i == buf.len() && !eof {
+        return None;
+    }
+    // A number runs into a name character: `01a3` is one invalid token, not a number and a name (§1.3).
+    if i < buf.len() && is_name_byte(buf[i]) && !matches!(buf[i], b'+' | b'-' | b'.') {
+        bad = true;
+        while i < buf.len() && is_name_byte(buf[i]) {
+            i += 1;
+        }
+        if i == buf.len() && !eof {
+            return None;
+        }
+    }
+    if bad {
+        return Some((TokenKind::Error(LexError::InvalidNumber), i));
+    }
+    if !is_real {
+        let limit = if neg { 1u64 << 31 } else { (1u64 << 31) - 1 };
+        if dropped > 0 || mant > limit {
+            return Some((TokenKind::Error(LexError::IntOverflow), i));
+        }
+        let v = if neg {
+            (mant as i64).wrapping_neg()
+        } else {
+            mant as i64
+        };
+        return Some((TokenKind::Int(v as i32), i));
+    }
+    let e10 = exp.saturating_sub(frac).saturating_add(dropped);
+    // Clinger's fast path: an exact mantissa and an exact power of ten give a correctly rounded quotient.
+    let v = if mant <= (1 << 24) && (-10..=10).contains(&e10) {
+        let m = mant as f32;
+        let v = if e10 < 0 {
+            m / POW10[(-e10) as usize]
+        } else {
+            m * POW10[e10 as usize]
+        };
+        if neg {
+            -v
+        } else {
+            v
+        }
+    } else {
+        match fast_float2::parse::<f32, _>(&buf[start..i]) {
+            Ok(v) => v,
+            Err(_) => return Some((TokenKind::Error(LexError::InvalidNumber), i)),
+        }
+    };
+    Some((TokenKind::Float(v), i))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lex_all(s: &[u8]) -> Vec<(TokenKind, Vec<u8>)> {
+        let mut lx = Lexer::new();
+        let mut pos = 0;
+        let mut out = vec![];
+        while let Lexed::Token(t) = lx.next(s, 0, pos, true) {
+            let text = if t.kind == TokenKind::Str {
+                lx.string.clone()
+            } else {
+                s[t.start..t.end].to_vec()
+            };
+            out.push((t.kind, text));
+            pos = t.end;
+        }
+        out
+    }
+
+    fn one(s: &str) -> TokenKind {
+        let v = lex_all(s.as_bytes());
+        assert_eq!(v.len(), 1, "{s}: {v:?}");
+        v[0].0
+    }
+
+    #[test]
+    fn real_forms() {
+        for (s, v) in [
+            ("12.", 12.0),
+            (".34", 0.34),
+            ("56.78", 56.78),
+            ("-.34", -0.34),
+            ("+12.", 12.0),
+            ("1e5", 1e5),
+            ("42e-10", 42e-10),
+            ("12.e10", 12e10),
+            (".34E+10", 0.34e10),
+            ("1.e5", 1e5),
+            ("0.E1", 0.0),
+            ("0E55", 0.0),
+            ("3.4028235e38", f32::MAX),
+            ("0.1", 0.1),
+            ("123456789.123", 123456789.123),
+            ("1.00000000000000000000001", 1.0),
+            ("12345678901234567890123.0", 12345678901234567890123.0),
+        ] {
+            assert_eq!(one(s), TokenKind::Float(v), "{s}");
+        }
+        assert_eq!(one("-.0"), TokenKind::Float(-0.0));
+        match one("-.0") {
+            TokenKind::Float(f) => assert!(f.is_sign_negative()),
+            _ => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn fast_path_agrees_with_general_path() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for _ in 0..200_000 {
+            let r = next();
+            let digits = (r % 12) as usize;
+            let mag = 10f64.powi((r >> 8) as i32 % 12 - 4);
+            let x = ((r >> 20) as f64 / (1u64 << 44) as f64 - 0.5) * mag;
+            let s = match r % 3 {
+                0 => format!("{x:.digits$} "),
+                1 => format!("{} ", (x * 1000.0) as i64),
+                _ => format!("{x} "),
+            };
+            let b = s.as_bytes();
+            assert_eq!(number(b, 0, true), number_general(b, 0, true), "{s}");
+        }
+    }
+
+    #[test]
+    fn number_run_agrees_with_token_path() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut text = String::new();
+        for n in 0..50_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let digits = (seed % 10) as usize;
+            let x = ((seed >> 16) as f64 / (1u64 << 48) as f64 - 0.5)
+                * 10f64.powi((seed >> 8) as i32 % 9 - 3);
+            let sep = [" ", "  ", "\n", " "][n % 4];
+            text.push_str(&match seed % 5 {
+                0 => format!("{}{sep}", (x * 100.0) as i64),
+                1 => format!("{x:e}{sep}"),
+                _ => format!("{x:.digits$}{sep}"),
+            });
+        }
+        text.push(']');
+        let buf = text.as_bytes();
+        let mut nums = Numbers::default();
+        let mut lx = Lexer::new();
+        let mut pos = 0;
+        // Alternate the run with the token path, as the parser does, until the closing bracket.
+        loop {
+            let (p, _) = lx.number_run(buf, 0, pos, true, &mut nums);
+            pos = p;
+            match lx.next(buf, 0, pos, true) {
+                Lexed::Token(Token {
+                    kind: TokenKind::Float(v),
+                    end,
+                    ..
+                }) => {
+                    nums.push_float(v);
+                    pos = end;
+                }
+                Lexed::Token(Token {
+                    kind: TokenKind::Int(v),
+                    end,
+                    ..
+                }) => {
+                    nums.push_int(v);
+                    pos = end;
+                }
+                Lexed::Token(Token {
+                    kind: TokenKind::RBracket,
+                    ..
+                }) => break,
+                other => panic!("{other:?}"),
+            }
+        }
+        let via_run: Vec<u32> = nums.floats.iter().map(|f| f.to_bits()).collect();
+        let mut via_tokens = vec![];
+        let mut lx = Lexer::new();
+        let mut pos = 0;
+        while let Lexed::Token(t) = lx.next(buf, 0, pos, true) {
+            match t.kind {
+                TokenKind::Float(v) => via_tokens.push(v.to_bits()),
+                TokenKind::Int(v) => via_tokens.push((v as f32).to_bits()),
+                _ => {}
+            }
+            pos = t.end;
+        }
+        assert_eq!(via_run.len(), via_tokens.len());
+        assert_eq!(via_run, via_tokens);
+        // And every token agrees with the correctly rounded parse.
+        for w in text.split_ascii_whitespace() {
+            let w = w.trim_end_matches(']');
+            if w.is_empty() {
+                continue;
+            }
+            let exact: f32 = w.parse().unwrap();
+            let t = one(w);
+            let got = match t {
+                TokenKind::Float(v) => v,
+                TokenKind::Int(v) => v as f32,
+                _ => panic!("{w}"),
+            };
+            assert_eq!(got.to_bits(), exact.to_bits(), "{w}");
+        }
+    }
+
+    #[test]
+    fn int_forms() {
+        assert_eq!(one("-0"), TokenKind::Int(0));
+        assert_eq!(one("+5"), TokenKind::Int(5));
+        assert_eq!(one("2147483647"), TokenKind::Int(i32::MAX));
+        assert_eq!(one("-2147483648"), TokenKind::Int(i32::MIN));
+        assert_eq!(one("2147483648"), TokenKind::Error(LexError::IntOverflow));
+        assert_eq!(one("4294967295"), TokenKind::Error(LexError::IntOverflow));
+        assert_eq!(
+            one("99999999999999999999999"),
+            TokenKind::Error(LexError::IntOverflow)
+        );
+    }
+
+    #[test]
+    fn invalid_numbers() {
+        for s in [".", "-", "+", "-.", "+.", "1e", "1e+", "01a3", "1x"] {
+            assert_eq!(one(s), TokenKind::Error(LexError::InvalidNumber), "{s}");
+        }
+    }
+
+    #[test]
+    fn numbers_split_on_signs() {
+        let v = lex_all(b"1-2 3+4 1.5.5");
+        let kinds: Vec<_> = v.iter().map(|t| t.0).collect();
+        assert_eq!(
+            kinds,
+            vec![
+                TokenKind::Int(1),
+                TokenKind::Int(-2),
+                TokenKind::Int(3),
+                TokenKind::Int(4),
+                TokenKind::Float(1.5),
+                TokenKind::Float(0.5)
+            ]
+        );
+    }
+
+    #[test]
+    fn strings_and_escapes() {
+        let s = |x: &[u8]| {
+            let v = lex_all(x);
+            assert_eq!(v.len(), 1, "{v:?}");
+            assert_eq!(v[0].0, TokenKind::Str);
+            v[0].1.clone()
+        };
+        assert_eq!(s(br#""a\nb\rc\td\be\ff""#), b"a\nb\rc\td\x08e\x0cf");
+        assert_eq!(s(br#""\\ \" \z""#), b"\\ \" z");
+        assert_eq!(s(br#""\101\12\7\0089""#), b"A\n\x07\x0089");
+        assert_eq!(s(b"\"jo\\\nined\""), b"joined");
+        assert_eq!(s(b"\"jo\\\r\nined\""), b"joined");
+        assert_eq!(s(b"\"jo\\\rined\""), b"joined");
+        assert_eq!(s(b"\"a\r\nb\rc\nd\""), b"a\nb\nc\nd");
+        assert_eq!(s(b"\"\""), b"");
+        assert_eq!(s(b"\"#not a comment\""), b"#not a comment");
+        assert_eq!(one("\"abc"), TokenKind::Error(LexError::UnterminatedString));
+        assert_eq!(
+            one("\"abc\\"),
+            TokenKind::Error(LexError::UnterminatedString)
+        );
+    }
+
+    #[test]
+    fn delimiters_need_no_space() {
+        let v = lex_all(b"Sphere[1 -1 1 360]\"a\"\"b\"#c\n##d");
+        let kinds: Vec<_> = v.iter().map(|t| t.0).collect();
+        assert_eq!(
+            kinds,
+            vec![
+                TokenKind::Name,
+                TokenKind::LBracket,
+                TokenKind::Int(1),
+                TokenKind::Int(-1),
+                TokenKind::Int(1),
+                TokenKind::Int(360),
+                TokenKind::RBracket,
+                TokenKind::Str,
+                TokenKind::Str,
+                TokenKind::Comment,
+                TokenKind::Structure,
+            ]
+        );
+        assert_eq!(v[0].1, b"Sphere");
+        assert_eq!(v[9].1, b"#c");
+    }
+
+    #[test]
+    fn lines_and_columns() {
+        let src = b"A\r\nB\rC\n  D \"x\ny\" E";
+        let mut lx = Lexer::new();
+        let mut pos = 0;
+        let mut got = vec![];
+        while let Lexed::Token(t) = lx.next(src, 0, pos, true) {
+            got.push((t.line, t.col));
+            pos = t.end;
+        }
+        assert_eq!(got, vec![(1, 1), (2, 1), (3, 1), (4, 3), (4, 5), (5, 4)]);
+    }
+
+    #[test]
+    fn need_more_at_window_end() {
+        let mut lx = Lexer::new();
+        for s in [
+            &b"Sphe"[..],
+            b"1.5",
+            b"\"abc",
+            b"#comm",
+            b"\"a\\",
+            b"\"\\12",
+            b"\r",
+            b"1e",
+        ] {
+            assert!(
+                matches!(lx.next(s, 0, 0, false), Lexed::NeedMore { resume: 0 }),
+                "{s:?}"
+            );
+        }
+        assert_eq!(lx.next(b"  ", 0, 0, false), Lexed::NeedMore { resume: 2 });
+    }
+}

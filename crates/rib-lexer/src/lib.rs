@@ -1,0 +1,10 @@
+//! ASCII RIB: the lexer (tokens with byte ranges, no allocation per token) and the streaming parser that turns
+//! tokens into typed requests from the rib-ast table.
+//!
+//! Architecture invariant: the lexer knows nothing of requests; the parser knows requests only through
+//! `rib_ast::REQUESTS`. Neither prints.
+
+pub mod lexer;
+pub mod parser;
+
+pub use parser::{parse_bytes, Item, ParseError, Parser};

@@ -1,0 +1,809 @@
+//! The streaming request parser: a pull parser over any `Read` that yields one typed request at a time. It
+//! holds one window of input (grown only to fit the longest token) and the request being built, never the
+//! stream. After an error it resynchronizes at the next request name (RIB-FACTS §1.6, Aqsis' model).
+
+use crate::lexer::{LexError, Lexed, Lexer, Numbers, TokenKind};
+use rib_ast::{
+    lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, Handle, Param,
+    ParamList, RString, Request, RequestId, RequestSpec, Span, Spanned, UnknownRequest, Value,
+};
+use std::collections::VecDeque;
+use std::fmt;
+use std::io::{self, Read};
+
+const CHUNK: usize = 256 * 1024;
+
+/// A parse error: where, and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseError {
+    /// The offending token (or the end of input).
+    pub span: Span,
+    pub message: String,
+    /// The request being read, when the error is inside one.
+    pub request: Option<RequestId>,
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+/// One item of the stream: a request with its span, or an error.
+pub type Item = Result<Spanned<Request>, ParseError>;
+
+/// The current token. Its window range is valid until the next token is lexed.
+#[derive(Clone, Copy, Debug)]
+struct Tok {
+    kind: TokenKind,
+    start: usize,
+    end: usize,
+    line: u32,
+    col: u32,
+}
+
+/// What went wrong inside a request, before resynchronizing.
+struct Failure {
+    span: Span,
+    message: String,
+}
+
+enum ArrayVal {
+    Empty,
+    Ints(Vec<i32>),
+    Floats(Vec<f32>),
+    Strs(Vec<RString>),
+}
+
+impl ArrayVal {
+    /// The array as floats (integers converted), or None for strings.
+    fn into_floats(self) -> Option<Vec<f32>> {
+        match self {
+            ArrayVal::Empty => Some(Vec::new()),
+            ArrayVal::Ints(v) => Some(v.into_iter().map(|i| i as f32).collect()),
+            ArrayVal::Floats(v) => Some(v),
+            ArrayVal::Strs(_) => None,
+        }
+    }
+    fn describe(&self) -> &'static str {
+        match self {
+            ArrayVal::Empty => "an empty array",
+            ArrayVal::Ints(_) => "an array of integers",
+            ArrayVal::Floats(_) => "an array of real numbers",
+            ArrayVal::Strs(_) => "an array of strings",
+        }
+    }
+}
+
+/// A streaming RIB parser.
+pub struct Parser<R> {
+    reader: R,
+    buf: Vec<u8>,
+    filled: usize,
+    pos: usize,
+    base: u64,
+    eof: bool,
+    lex: Lexer,
+    cur: Tok,
+    /// Whether `cur` holds a token not yet consumed.
+    peeked: bool,
+    /// Comments met inside a request, emitted after it; and read errors.
+    pending: VecDeque<Item>,
+    read_error: Option<io::Error>,
+    last_end: u64,
+    args: Vec<Arg>,
+    nums: Numbers,
+    floats: Vec<f32>,
+    strs: Vec<RString>,
+}
+
+impl<'a> Parser<&'a [u8]> {
+    /// A parser over bytes in memory.
+    pub fn from_bytes(bytes: &'a [u8]) -> Self {
+        Parser::new(bytes)
+    }
+}
+
+/// Parses a whole buffer: every request and error, in stream order.
+pub fn parse_bytes(bytes: &[u8]) -> Vec<Item> {
+    Parser::from_bytes(bytes).collect()
+}
+
+impl<R: Read> Iterator for Parser<R> {
+    type Item = Item;
+    fn next(&mut self) -> Option<Item> {
+        self.next_item()
+    }
+}
+
+impl<R: Read> Parser<R> {
+    pub fn new(reader: R) -> Self {
+        Parser {
+            reader,
+            buf: vec![0; CHUNK],
+            filled: 0,
+            pos: 0,
+            base: 0,
+            eof: false,
+            lex: Lexer::new(),
+            cur: Tok {
+                kind: TokenKind::Eof,
+                start: 0,
+                end: 0,
+                line: 1,
+                col: 1,
+            },
+            peeked: false,
+            pending: VecDeque::new(),
+            read_error: None,
+            last_end: 0,
+            args: Vec::new(),
+            nums: Numbers::default(),
+            floats: Vec::new(),
+            strs: Vec::new(),
+        }
+    }
+
+    /// Bytes of decoded input consumed so far.
+    pub fn offset(&self) -> u64 {
+        self.base + self.pos as u64
+    }
+
+    /// Drops `buf[..keep_from]` and reads more input behind what is left.
+    #[cold]
+    fn fill(&mut self, keep_from: usize) {
+        if keep_from > 0 {
+            self.buf.copy_within(keep_from..self.filled, 0);
+            self.filled -= keep_from;
+            self.base += keep_from as u64;
+        }
+        self.pos -= keep_from.min(self.pos);
+        if self.filled == self.buf.len() {
+            // One token is longer than the window: grow to fit it.
+            let n = self.buf.len() * 2;
+            self.buf.resize(n, 0);
+        }
+        loop {
+            match self.reader.read(&mut self.buf[self.filled..]) {
+                Ok(0) => {
+                    self.eof = true;
+                    return;
+                }
+                Ok(n) => {
+                    self.filled += n;
+                    return;
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => {
+                    self.read_error = Some(e);
+                    self.eof = true;
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Lexes the next token, comments included, into `cur`.
+    fn lex_raw(&mut self) {
+        loop {
+            match self
+                .lex
+                .next(&self.buf[..self.filled], self.base, self.pos, self.eof)
+            {
+                Lexed::Token(t) => {
+                    self.pos = t.end;
+                    self.cur = Tok {
+                        kind: t.kind,
+                        start: t.start,
+                        end: t.end,
+                        line: t.line,
+                        col: t.col,
+                    };
+                    return;
+                }
+                Lexed::Eof => {
+                    let (line, col) = self.lex.position(self.base + self.filled as u64);
+                    self.cur = Tok {
+                        kind: TokenKind::Eof,
+                        start: self.filled,
+                        end: self.filled,
+                        line,
+                        col,
+                    };
+                    if let Some(e) = self.read_error.take() {
+                        let span = self.span();
+                        self.pending.push_back(Err(ParseError {
+                            span,
+                            message: format!("read error: {e}"),
+                            request: None,
+                        }));
+                    }
+                    return;
+                }
+                Lexed::NeedMore { resume } => self.fill(resume),
+            }
+        }
+    }
+
+    /// Peeks the next token, comments included.
+    #[inline]
+    fn peek_raw(&mut self) -> TokenKind {
+        if !self.peeked {
+            self.lex_raw();
+            self.peeked = true;
+        }
+        self.cur.kind
+    }
+
+    /// Peeks the next token inside a request: comments are set aside, to be emitted after the request.
+    #[inline]
+    fn peek(&mut self) -> TokenKind {
+        loop {
+            let k = self.peek_raw();
+            if matches!(k, TokenKind::Comment | TokenKind::Structure) {
+                self.peeked = false;
+                let r = self.record();
+                self.pending.push_back(Ok(r));
+                continue;
+            }
+            return k;
+        }
+    }
+
+    /// Consumes the current token.
+    #[inline]
+    fn bump(&mut self) {
+        self.peeked = false;
+        self.last_end = self.base + self.cur.end as u64;
+    }
+
+    /// The current token's span.
+    fn span(&self) -> Span {
+        let t = &self.cur;
+        Span {
+            offset: self.base + t.start as u64,
+            len: (t.end - t.start) as u64,
+            line: t.line,
+            col: t.col,
+        }
+    }
+
+    /// A span from `start` (an earlier token's span) to the end of the last consumed token.
+    fn span_from(&self, start: Span) -> Span {
+        Span {
+            len: self.last_end.saturating_sub(start.offset),
+            ..start
+        }
+    }
+
+    fn text(&self) -> &[u8] {
+        &self.buf[self.cur.start..self.cur.end]
+    }
+
+    fn record(&self) -> Spanned<Request> {
+        let t = &self.cur;
+        let structure = t.kind == TokenKind::Structure;
+        let skip = if structure { 2 } else { 1 };
+        let kind = if structure {
+            ArchiveRecord::STRUCTURE
+        } else {
+            ArchiveRecord::COMMENT
+        };
+        let text = RString::from(&self.buf[t.start + skip..t.end]);
+        Spanned {
+            value: Request::ArchiveRecord(ArchiveRecord {
+                type_: kind.into(),
+                text,
+            }),
+            span: self.span(),
+        }
+    }
+
+    fn next_item(&mut self) -> Option<Item> {
+        if let Some(p) = self.pending.pop_front() {
+            return Some(p);
+        }
+        match self.peek_raw() {
+            TokenKind::Eof => return self.pending.pop_front(),
+            TokenKind::Comment | TokenKind::Structure => {
+                self.peeked = false;
+                return Some(Ok(self.record()));
+            }
+            TokenKind::Name => {}
+            k => {
+                let message = match k {
+                    TokenKind::Error(e) => self.lex_message(e),
+                    _ => format!("expected a request name, found {}", self.describe()),
+                };
+                let span = self.span();
+                self.bump();
+                self.skip_to_name();
+                return Some(Err(ParseError {
+                    span,
+                    message,
+                    request: None,
+                }));
+            }
+        }
+        let start = self.span();
+        self.bump();
+        let id = lookup(self.text());
+        let result = match id {
+            Some(id) => self.parse_known(id.spec()),
+            None => {
+                let name = RString::from(self.text());
+                self.parse_unknown(name)
+            }
+        };
+        match result {
+            Ok(value) => Some(Ok(Spanned {
+                value,
+                span: self.span_from(start),
+            })),
+            Err(f) => {
+                self.skip_to_name();
+                Some(Err(ParseError {
+                    span: f.span,
+                    message: f.message,
+                    request: id,
+                }))
+            }
+        }
+    }
+
+    /// Skips tokens up to the next request name (comments are kept).
+    fn skip_to_name(&mut self) {
+        loop {
+            match self.peek() {
+                TokenKind::Name | TokenKind::Eof => return,
+                _ => self.bump(),
+            }
+        }
+    }
+
+    /// The current token as a message shows it.
+    fn describe(&self) -> String {
+        match self.cur.kind {
+            TokenKind::Name | TokenKind::Int(_) | TokenKind::Float(_) => {
+                String::from_utf8_lossy(self.text()).into_owned()
+            }
+            TokenKind::Str => {
+                let s = String::from_utf8_lossy(&self.lex.string);
+                if s.chars().count() > 40 {
+                    format!("\"{}...\"", s.chars().take(40).collect::<String>())
+                } else {
+                    format!("\"{s}\"")
+                }
+            }
+            TokenKind::LBracket => "[".into(),
+            TokenKind::RBracket => "]".into(),
+            TokenKind::Comment | TokenKind::Structure => "a comment".into(),
+            TokenKind::Error(e) => self.lex_message(e),
+            TokenKind::Eof => "end of input".into(),
+        }
+    }
+
+    fn lex_message(&self, e: LexError) -> String {
+        let text = String::from_utf8_lossy(self.text());
+        match e {
+            LexError::InvalidNumber => format!("invalid number `{text}`"),
+            LexError::IntOverflow => format!("integer `{text}` does not fit in 32 bits"),
+            LexError::UnterminatedString => "unterminated string".into(),
+            LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),
+            LexError::BinaryToken(b) => {
+                format!("binary RIB token (byte 0{b:o}) is not supported here")
+            }
+        }
+    }
+
+    /// A failure at the current token. A malformed token reports itself instead of `what`.
+    fn fail(&self, spec: Option<&RequestSpec>, what: String) -> Failure {
+        let span = self.span();
+        if let TokenKind::Error(e) = self.cur.kind {
+            let m = self.lex_message(e);
+            let message = match spec {
+                Some(s) => format!("{m} in {}", s.name),
+                None => m,
+            };
+            return Failure { span, message };
+        }
+        Failure {
+            span,
+            message: what,
+        }
+    }
+
+    fn expected(&self, spec: &RequestSpec, a: &ArgSpec) -> Failure {
+        let what = format!(
+            "{} expects {} for {}, found {}",
+            spec.name,
+            a.ty.describe(),
+            a.name,
+            self.describe()
+        );
+        self.fail(Some(spec), what)
+    }
+
+    /// Whether the next token can start an argument of type `ty` (for optional tails).
+    fn starts(&mut self, ty: ArgType) -> bool {
+        match self.peek() {
+            TokenKind::Int(_) => matches!(
+                ty,
+                ArgType::Int
+                    | ArgType::Float
+                    | ArgType::GroupFloat
+                    | ArgType::LooseFloats
+                    | ArgType::Handle
+            ),
+            TokenKind::Float(_) => matches!(
+                ty,
+                ArgType::Float | ArgType::GroupFloat | ArgType::LooseFloats
+            ),
+            TokenKind::Str => matches!(ty, ArgType::Str | ArgType::Handle | ArgType::Basis),
+            TokenKind::LBracket => !matches!(
+                ty,
+                ArgType::Int | ArgType::Float | ArgType::Str | ArgType::Handle
+            ),
+            _ => false,
+        }
+    }
+
+    fn take_string(&mut self) -> RString {
+        RString::new(&self.lex.string)
+    }
+
+    fn parse_known(&mut self, spec: &'static RequestSpec) -> Result<Request, Failure> {
+        self.args.clear();
+        let args = spec.args;
+        let mut i = 0;
+        while i < args.len() {
+            let a = &args[i];
+            if a.optional && (i == 0 || !args[i - 1].optional) && !self.starts(a.ty) {
+                break;
+            }
+            if a.ty == ArgType::GroupFloat {
+                let n = args[i..]
+                    .iter()
+                    .take_while(|x| x.ty == ArgType::GroupFloat)
+                    .count();
+                self.group(spec, &args[i..i + n])?;
+                i += n;
+                continue;
+            }
+            let arg = self.arg(spec, a)?;
+            self.args.push(arg);
+            i += 1;
+        }
+        let params = if spec.params {
+            self.params(spec)?
+        } else {
+            self.end_of(spec)?
+        };
+        Request::from_parts(spec.id, self.args.drain(..), params).ok_or_else(|| Failure {
+            span: Span::default(),
+            message: format!("internal: {} arguments", spec.name),
+        })
+    }
+
+    /// One positional argument other than a group of floats.
+    fn arg(&mut self, spec: &RequestSpec, a: &ArgSpec) -> Result<Arg, Failure> {
+        let k = self.peek();
+        let arg = match (a.ty, k) {
+            (ArgType::Int, TokenKind::Int(v)) => Arg::Int(v),
+            (ArgType::Float, TokenKind::Int(v)) => Arg::Float(v as f32),
+            (ArgType::Float, TokenKind::Float(v)) => Arg::Float(v),
+            (ArgType::Str, TokenKind::Str) => Arg::Str(self.take_string()),
+            (ArgType::Handle, TokenKind::Str) => Arg::Handle(Handle::Str(self.take_string())),
+            (ArgType::Handle, TokenKind::Int(v)) => Arg::Handle(Handle::Int(v)),
+            (ArgType::Basis, TokenKind::Str) => Arg::Basis(BasisValue::Name(self.take_string())),
+            (ArgType::Basis, TokenKind::LBracket) => {
+                return Ok(Arg::Basis(BasisValue::Matrix(self.fixed(spec, a)?)))
+            }
+            (ArgType::Matrix, TokenKind::LBracket) => return Ok(Arg::Matrix(self.fixed(spec, a)?)),
+            (ArgType::Bound, TokenKind::LBracket) => return Ok(Arg::Bound(self.fixed(spec, a)?)),
+            (
+                ArgType::Ints | ArgType::Floats | ArgType::Strs | ArgType::LooseFloats,
+                TokenKind::LBracket,
+            ) => {
+                let start = self.span();
+                let v = self.array(Some(spec))?;
+                return match (a.ty, v) {
+                    (ArgType::Ints, ArrayVal::Empty) => Ok(Arg::Ints(Vec::new())),
+                    (ArgType::Strs, ArrayVal::Empty) => Ok(Arg::Strs(Vec::new())),
+                    (ArgType::Ints, ArrayVal::Ints(v)) => Ok(Arg::Ints(v)),
+                    (ArgType::Strs, ArrayVal::Strs(v)) => Ok(Arg::Strs(v)),
+                    (
+                        ArgType::Floats | ArgType::LooseFloats,
+                        v @ (ArrayVal::Empty | ArrayVal::Ints(_) | ArrayVal::Floats(_)),
+                    ) => Ok(Arg::Floats(v.into_floats().unwrap_or_default())),
+                    (_, v) => Err(Failure {
+                        span: self.span_from(start),
+                        message: format!(
+                            "{} expects {} for {}, found {}",
+                            spec.name,
+                            a.ty.describe(),
+                            a.name,
+                            v.describe()
+                        ),
+                    }),
+                };
+            }
+            (ArgType::LooseFloats, TokenKind::Int(_) | TokenKind::Float(_)) => {
+                // Loose floats run to the first token that is not a number (§1.7 rule 2).
+                self.floats.clear();
+                loop {
+                    match self.peek() {
+                        TokenKind::Int(v) => self.floats.push(v as f32),
+                        TokenKind::Float(v) => self.floats.push(v),
+                        _ => break,
+                    }
+                    self.bump();
+                }
+                return Ok(Arg::Floats(self.floats.as_slice().to_vec()));
+            }
+            _ => return Err(self.expected(spec, a)),
+        };
+        self.bump();
+        Ok(arg)
+    }
+
+    /// A fixed group of floats that may be bracketed or loose (§1.7 rules 1-2).
+    fn group(&mut self, spec: &RequestSpec, group: &[ArgSpec]) -> Result<(), Failure> {
+        let n = group.len();
+        let names = || group.iter().map(|a| a.name).collect::<Vec<_>>().join(" ");
+        if self.peek() == TokenKind::LBracket {
+            let start = self.span();
+            let v = self.array(Some(spec))?;
+            let found = v.describe();
+            let Some(got) = v.into_floats() else {
+                return Err(Failure {
+                    span: self.span_from(start),
+                    message: format!(
+                        "{} expects {n} numbers ({}), found {found}",
+                        spec.name,
+                        names()
+                    ),
+                });
+            };
+            if got.len() != n {
+                return Err(Failure {
+                    span: self.span_from(start),
+                    message: format!(
+                        "{} expects {n} numbers ({}), found {} in brackets",
+                        spec.name,
+                        names(),
+                        got.len()
+                    ),
+                });
+            }
+            self.args.extend(got.into_iter().map(Arg::Float));
+            return Ok(());
+        }
+        for k in 0..n {
+            match self.peek() {
+                TokenKind::Int(v) => self.args.push(Arg::Float(v as f32)),
+                TokenKind::Float(v) => self.args.push(Arg::Float(v)),
+                _ => {
+                    let what = format!(
+                        "{} expects {n} numbers ({}), found {k} before {}",
+                        spec.name,
+                        names(),
+                        self.describe()
+                    );
+                    return Err(self.fail(Some(spec), what));
+                }
+            }
+            self.bump();
+        }
+        Ok(())
+    }
+
+    /// Exactly `N` numbers in brackets (matrices, bounds).
+    fn fixed<const N: usize>(
+        &mut self,
+        spec: &RequestSpec,
+        a: &ArgSpec,
+    ) -> Result<[f32; N], Failure> {
+        let start = self.span();
+        let v = self.array(Some(spec))?;
+        let found = v.describe();
+        let bad = |p: &Self, found: String| Failure {
+            span: p.span_from(start),
+            message: format!(
+                "{} expects {} for {}, found {found}",
+                spec.name,
+                a.ty.describe(),
+                a.name
+            ),
+        };
+        let Some(v) = v.into_floats() else {
+            return Err(bad(self, found.to_string()));
+        };
+        v.try_into()
+            .map_err(|v: Vec<f32>| bad(self, format!("{} numbers", v.len())))
+    }
+
+    /// A bracketed array (§1.5): numbers or strings, not both; one real makes the whole array real.
+    fn array(&mut self, spec: Option<&RequestSpec>) -> Result<ArrayVal, Failure> {
+        let open = self.cur;
+        self.bump();
+        self.nums.clear();
+        self.strs.clear();
+        loop {
+            if !self.peeked && self.strs.is_empty() {
+                // The hot loop: numbers straight from the window.
+                let (pos, last) = self.lex.number_run(
+                    &self.buf[..self.filled],
+                    self.base,
+                    self.pos,
+                    self.eof,
+                    &mut self.nums,
+                );
+                self.pos = pos;
+                if let Some(end) = last {
+                    self.last_end = self.base + end as u64;
+                }
+            }
+            match self.peek() {
+                TokenKind::RBracket => {
+                    self.bump();
+                    break;
+                }
+                TokenKind::Float(v) if self.strs.is_empty() => self.nums.push_float(v),
+                TokenKind::Int(v) if self.strs.is_empty() => self.nums.push_int(v),
+                TokenKind::Str if self.nums.is_empty() => {
+                    let s = self.take_string();
+                    self.strs.push(s);
+                }
+                TokenKind::Float(_) | TokenKind::Int(_) | TokenKind::Str => {
+                    return Err(self.mixed(spec))
+                }
+                TokenKind::LBracket => {
+                    return Err(self.fail(spec, in_request(spec, "arrays do not nest".into())));
+                }
+                TokenKind::Name | TokenKind::Eof => {
+                    let what = format!(
+                        "array opened at {}:{} is not closed before {}",
+                        open.line,
+                        open.col,
+                        self.describe()
+                    );
+                    return Err(self.fail(spec, in_request(spec, what)));
+                }
+                _ => return Err(self.fail(spec, String::new())),
+            }
+            self.bump();
+        }
+        Ok(if !self.strs.is_empty() {
+            ArrayVal::Strs(std::mem::take(&mut self.strs))
+        } else if self.nums.real {
+            ArrayVal::Floats(self.nums.floats.as_slice().to_vec())
+        } else if !self.nums.ints.is_empty() {
+            ArrayVal::Ints(self.nums.ints.as_slice().to_vec())
+        } else {
+            ArrayVal::Empty
+        })
+    }
+
+    fn mixed(&self, spec: Option<&RequestSpec>) -> Failure {
+        Failure {
+            span: self.span(),
+            message: in_request(spec, "array mixes strings and numbers".into()),
+        }
+    }
+
+    /// A parameter list (§5.1): string tokens, each followed by a value, up to the next request name.
+    fn params(&mut self, spec: &RequestSpec) -> Result<ParamList, Failure> {
+        let mut list = Vec::new();
+        loop {
+            match self.peek() {
+                TokenKind::Eof | TokenKind::Name => break,
+                TokenKind::Str => {
+                    self.bump();
+                    let token = self.take_string();
+                    let value = self.value(Some(spec), &token)?;
+                    let decl = Declaration::parse_inline(token.as_bytes()).ok().flatten();
+                    list.push(Param { token, decl, value });
+                }
+                _ => {
+                    let what = format!(
+                        "{} expects a parameter name (a string) or the next request, found {}",
+                        spec.name,
+                        self.describe()
+                    );
+                    return Err(self.fail(Some(spec), what));
+                }
+            }
+        }
+        Ok(ParamList(list))
+    }
+
+    /// A parameter value: a scalar or a bracketed array (§1.7 rule 6).
+    fn value(&mut self, spec: Option<&RequestSpec>, token: &RString) -> Result<Value, Failure> {
+        let v = match self.peek() {
+            TokenKind::Int(v) => Value::Int(v),
+            TokenKind::Float(v) => Value::Float(v),
+            TokenKind::Str => Value::Str(self.take_string()),
+            TokenKind::LBracket => {
+                return Ok(match self.array(spec)? {
+                    ArrayVal::Empty => Value::Floats(Vec::new()),
+                    ArrayVal::Ints(v) => Value::Ints(v),
+                    ArrayVal::Floats(v) => Value::Floats(v),
+                    ArrayVal::Strs(v) => Value::Strs(v),
+                })
+            }
+            _ => {
+                let owner = spec.map_or(String::new(), |s| format!(" of {}", s.name));
+                let what = format!(
+                    "parameter \"{}\"{owner} has no value before {}",
+                    token.to_string_lossy(),
+                    self.describe()
+                );
+                return Err(self.fail(spec, what));
+            }
+        };
+        self.bump();
+        Ok(v)
+    }
+
+    /// The end of a request without a parameter list: the next token must start a request.
+    fn end_of(&mut self, spec: &RequestSpec) -> Result<ParamList, Failure> {
+        match self.peek() {
+            TokenKind::Eof | TokenKind::Name => Ok(ParamList::new()),
+            _ => {
+                let takes = if spec.args.is_empty() {
+                    "it takes no arguments".to_string()
+                } else {
+                    let names: Vec<_> = spec.args.iter().map(|a| a.name).collect();
+                    format!("its arguments are {}", names.join(" "))
+                };
+                let what = format!(
+                    "unexpected {} after {} ({takes})",
+                    self.describe(),
+                    spec.name
+                );
+                Err(self.fail(Some(spec), what))
+            }
+        }
+    }
+
+    /// A request the table does not know: every value up to the next request name, kept as written. The
+    /// parameter list is the longest tail of string/value pairs.
+    fn parse_unknown(&mut self, name: RString) -> Result<Request, Failure> {
+        let mut values = Vec::new();
+        loop {
+            match self.peek() {
+                TokenKind::Eof | TokenKind::Name => break,
+                TokenKind::RBracket => {
+                    let what = format!("unexpected ] in {}", name.to_string_lossy());
+                    return Err(self.fail(None, what));
+                }
+                _ => values.push(self.value(None, &name)?),
+            }
+        }
+        let mut split = values.len();
+        while split >= 2 && matches!(values[split - 2], Value::Str(_)) {
+            split -= 2;
+        }
+        let mut params = Vec::new();
+        let mut tail = values.split_off(split).into_iter();
+        while let (Some(Value::Str(token)), Some(value)) = (tail.next(), tail.next()) {
+            let decl = Declaration::parse_inline(token.as_bytes()).ok().flatten();
+            params.push(Param { token, decl, value });
+        }
+        Ok(Request::Unknown(UnknownRequest {
+            name,
+            args: values,
+            params: ParamList(params),
+        }))
+    }
+}
+
+fn in_request(spec: Option<&RequestSpec>, what: String) -> String {
+    match spec {
+        Some(s) => format!("{what} in {}", s.name),
+        None => what,
+    }
+}
