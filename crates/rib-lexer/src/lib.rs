@@ -7,4 +7,4 @@
 pub mod lexer;
 pub mod parser;
 
-pub use parser::{parse_bytes, Item, ParseError, Parser};
+pub use parser::{parse_bytes, Item, ParseError, Parser, Severity};

@@ -13,14 +13,31 @@ use std::io::{self, Read};
 
 const CHUNK: usize = 256 * 1024;
 
-/// A parse error: where, and what was expected.
+/// How bad a parse diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// The input is read as RIB allows only in another implementation's dialect (RiCPP's loose brackets); the
+    /// request is kept, with the meaning that dialect gives it.
+    Warning,
+    /// The request could not be read; it is not in the stream.
+    Error,
+}
+
+/// A parse diagnostic: where, and what was expected.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError {
     /// The offending token (or the end of input).
     pub span: Span,
     pub message: String,
-    /// The request being read, when the error is inside one.
+    /// The request being read, when the diagnostic is inside one.
     pub request: Option<RequestId>,
+    pub severity: Severity,
+}
+
+impl ParseError {
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
 }
 
 impl fmt::Display for ParseError {
@@ -31,7 +48,8 @@ impl fmt::Display for ParseError {
 
 impl std::error::Error for ParseError {}
 
-/// One item of the stream: a request with its span, or an error.
+/// One item of the stream: a request with its span, or a diagnostic. A warning comes just before the request
+/// it is about.
 pub type Item = Result<Spanned<Request>, ParseError>;
 
 /// The current token. Its window range is valid until the next token is lexed.
@@ -91,6 +109,8 @@ pub struct Parser<R> {
     peeked: bool,
     /// Comments met inside a request, emitted after it; and read errors.
     pending: VecDeque<Item>,
+    /// Warnings about the request being read.
+    warnings: Vec<Failure>,
     read_error: Option<io::Error>,
     last_end: u64,
     args: Vec<Arg>,
@@ -137,6 +157,7 @@ impl<R: Read> Parser<R> {
             },
             peeked: false,
             pending: VecDeque::new(),
+            warnings: Vec::new(),
             read_error: None,
             last_end: 0,
             args: Vec::new(),
@@ -218,6 +239,7 @@ impl<R: Read> Parser<R> {
                             span,
                             message: format!("read error: {e}"),
                             request: None,
+                            severity: Severity::Error,
                         }));
                     }
                     return;
@@ -324,6 +346,7 @@ impl<R: Read> Parser<R> {
                     span,
                     message,
                     request: None,
+                    severity: Severity::Error,
                 }));
             }
         }
@@ -337,20 +360,36 @@ impl<R: Read> Parser<R> {
                 self.parse_unknown(name)
             }
         };
-        match result {
-            Ok(value) => Some(Ok(Spanned {
+        let item = match result {
+            Ok(value) => Ok(Spanned {
                 value,
                 span: self.span_from(start),
-            })),
+            }),
             Err(f) => {
                 self.skip_to_name();
-                Some(Err(ParseError {
+                Err(ParseError {
                     span: f.span,
                     message: f.message,
                     request: id,
-                }))
+                    severity: Severity::Error,
+                })
             }
+        };
+        if self.warnings.is_empty() {
+            return Some(item);
         }
+        // Warnings first, then the request, then the comments met inside it.
+        self.pending.push_front(item);
+        for w in self.warnings.drain(..).rev() {
+            let w = ParseError {
+                span: w.span,
+                message: w.message,
+                request: id,
+                severity: Severity::Warning,
+            };
+            self.pending.push_front(Err(w));
+        }
+        self.pending.pop_front()
     }
 
     /// Skips tokens up to the next request name (comments are kept).
@@ -442,10 +481,7 @@ impl<R: Read> Parser<R> {
                 ArgType::Float | ArgType::GroupFloat | ArgType::LooseFloats
             ),
             TokenKind::Str => matches!(ty, ArgType::Str | ArgType::Handle | ArgType::Basis),
-            TokenKind::LBracket => !matches!(
-                ty,
-                ArgType::Int | ArgType::Float | ArgType::Str | ArgType::Handle
-            ),
+            TokenKind::LBracket => !matches!(ty, ArgType::Str | ArgType::Handle),
             _ => false,
         }
     }
@@ -463,12 +499,12 @@ impl<R: Read> Parser<R> {
             if a.optional && (i == 0 || !args[i - 1].optional) && !self.starts(a.ty) {
                 break;
             }
-            if a.ty == ArgType::GroupFloat {
+            if is_numeric(a.ty) {
                 let n = args[i..]
                     .iter()
-                    .take_while(|x| x.ty == ArgType::GroupFloat)
+                    .take_while(|x| is_numeric(x.ty) && x.optional == a.optional)
                     .count();
-                self.group(spec, &args[i..i + n])?;
+                self.numeric_run(spec, &args[i..i + n])?;
                 i += n;
                 continue;
             }
@@ -491,9 +527,6 @@ impl<R: Read> Parser<R> {
     fn arg(&mut self, spec: &RequestSpec, a: &ArgSpec) -> Result<Arg, Failure> {
         let k = self.peek();
         let arg = match (a.ty, k) {
-            (ArgType::Int, TokenKind::Int(v)) => Arg::Int(v),
-            (ArgType::Float, TokenKind::Int(v)) => Arg::Float(v as f32),
-            (ArgType::Float, TokenKind::Float(v)) => Arg::Float(v),
             (ArgType::Str, TokenKind::Str) => Arg::Str(self.take_string()),
             (ArgType::Handle, TokenKind::Str) => Arg::Handle(Handle::Str(self.take_string())),
             (ArgType::Handle, TokenKind::Int(v)) => Arg::Handle(Handle::Int(v)),
@@ -530,6 +563,54 @@ impl<R: Read> Parser<R> {
                     }),
                 };
             }
+            (ArgType::Strs, TokenKind::Str) => {
+                self.warnings.push(Failure {
+                    span: self.span(),
+                    message: format!(
+                        "{} takes an array of strings for {}, found one string without brackets; read as an array \
+                         of one, as RiCPP does",
+                        spec.name, a.name
+                    ),
+                });
+                Arg::Strs(vec![self.take_string()])
+            }
+            (ArgType::Ints | ArgType::Floats, TokenKind::Int(_) | TokenKind::Float(_)) => {
+                let first = self.span();
+                self.nums.clear();
+                loop {
+                    match self.peek() {
+                        TokenKind::Int(v) => self.nums.push_int(v),
+                        TokenKind::Float(v) => self.nums.push_float(v),
+                        _ => break,
+                    }
+                    self.bump();
+                }
+                if a.ty == ArgType::Ints && self.nums.real {
+                    return Err(Failure {
+                        span: self.span_from(first),
+                        message: format!(
+                            "{} expects an array of integers for {}, found real numbers",
+                            spec.name, a.name
+                        ),
+                    });
+                }
+                self.warnings.push(Failure {
+                    span: self.span_from(first),
+                    message: format!(
+                        "{} takes {} for {}, found numbers without brackets; read as an array, as RiCPP does",
+                        spec.name,
+                        a.ty.describe(),
+                        a.name
+                    ),
+                });
+                return Ok(if a.ty == ArgType::Ints {
+                    Arg::Ints(self.nums.ints.clone())
+                } else if self.nums.real {
+                    Arg::Floats(self.nums.floats.clone())
+                } else {
+                    Arg::Floats(self.nums.ints.iter().map(|&i| i as f32).collect())
+                });
+            }
             (ArgType::LooseFloats, TokenKind::Int(_) | TokenKind::Float(_)) => {
                 // Loose floats run to the first token that is not a number (§1.7 rule 2).
                 self.floats.clear();
@@ -549,53 +630,110 @@ impl<R: Read> Parser<R> {
         Ok(arg)
     }
 
-    /// A fixed group of floats that may be bracketed or loose (§1.7 rules 1-2).
-    fn group(&mut self, spec: &RequestSpec, group: &[ArgSpec]) -> Result<(), Failure> {
-        let n = group.len();
-        let names = || group.iter().map(|a| a.name).collect::<Vec<_>>().join(" ");
-        if self.peek() == TokenKind::LBracket {
-            let start = self.span();
-            let v = self.array(Some(spec))?;
-            let found = v.describe();
-            let Some(got) = v.into_floats() else {
-                return Err(Failure {
-                    span: self.span_from(start),
-                    message: format!(
-                        "{} expects {n} numbers ({}), found {found}",
-                        spec.name,
-                        names()
-                    ),
-                });
-            };
-            if got.len() != n {
-                return Err(Failure {
-                    span: self.span_from(start),
-                    message: format!(
-                        "{} expects {n} numbers ({}), found {} in brackets",
-                        spec.name,
-                        names(),
-                        got.len()
-                    ),
-                });
+    /// A run of numeric positional arguments. Loose, or for a group of §1.7 rules 1-2 all in one pair of
+    /// brackets. RiCPP also reads brackets around other runs and around parts of a run (`Format [640 480 1]`,
+    /// `Hyperboloid [1 2 3] [4 5 6] 45`): those are kept, with a warning.
+    fn numeric_run(&mut self, spec: &RequestSpec, run: &[ArgSpec]) -> Result<(), Failure> {
+        let n = run.len();
+        let names = || run.iter().map(|a| a.name).collect::<Vec<_>>().join(" ");
+        let count = || {
+            if n == 1 {
+                "1 number".to_string()
+            } else {
+                format!("{n} numbers")
             }
-            self.args.extend(got.into_iter().map(Arg::Float));
-            return Ok(());
-        }
-        for k in 0..n {
+        };
+        let first = self.span();
+        let mut open = false;
+        let mut brackets = 0;
+        let mut standard = true;
+        let mut k = 0;
+        while k < n {
             match self.peek() {
-                TokenKind::Int(v) => self.args.push(Arg::Float(v as f32)),
-                TokenKind::Float(v) => self.args.push(Arg::Float(v)),
+                TokenKind::LBracket if !open => {
+                    standard &= k == 0 && brackets == 0;
+                    brackets += 1;
+                    open = true;
+                    self.bump();
+                    continue;
+                }
+                TokenKind::RBracket if open => {
+                    standard = false;
+                    open = false;
+                    self.bump();
+                    continue;
+                }
+                TokenKind::Int(v) => self.args.push(match run[k].ty {
+                    ArgType::Int => Arg::Int(v),
+                    _ => Arg::Float(v as f32),
+                }),
+                TokenKind::Float(v) if run[k].ty != ArgType::Int => self.args.push(Arg::Float(v)),
+                TokenKind::Float(_) => return Err(self.expected(spec, &run[k])),
+                _ if n == 1 && !open => return Err(self.expected(spec, &run[k])),
+                _ => {
+                    let place = if open {
+                        "in brackets".to_string()
+                    } else {
+                        format!("before {}", self.describe())
+                    };
+                    let what = format!(
+                        "{} expects {} ({}), found {k} {place}",
+                        spec.name,
+                        count(),
+                        names()
+                    );
+                    return Err(self.fail(Some(spec), what));
+                }
+            }
+            self.bump();
+            k += 1;
+        }
+        if open {
+            match self.peek() {
+                TokenKind::RBracket => self.bump(),
+                TokenKind::Int(_) | TokenKind::Float(_) => {
+                    return Err(Failure {
+                        span: self.span_from(first),
+                        message: format!(
+                            "{} expects {} ({}), found more in brackets",
+                            spec.name,
+                            count(),
+                            names()
+                        ),
+                    })
+                }
                 _ => {
                     let what = format!(
-                        "{} expects {n} numbers ({}), found {k} before {}",
+                        "{} expects {} ({}), found no closing ] before {}",
                         spec.name,
+                        count(),
                         names(),
                         self.describe()
                     );
                     return Err(self.fail(Some(spec), what));
                 }
             }
-            self.bump();
+        }
+        let group = run.iter().all(|a| a.ty == ArgType::GroupFloat);
+        if brackets > 0 && !(standard && group) {
+            let what = if group {
+                format!(
+                    "brackets around part of the {} of {}: RISpec allows them only around all of them (§1.7 rule 1); \
+                     read as RiCPP does",
+                    count(),
+                    spec.name
+                )
+            } else {
+                format!(
+                    "brackets around {} of {}: RISpec does not allow them here (§1.7); read as RiCPP does",
+                    names(),
+                    spec.name
+                )
+            };
+            self.warnings.push(Failure {
+                span: self.span_from(first),
+                message: what,
+            });
         }
         Ok(())
     }
@@ -723,8 +861,7 @@ impl<R: Read> Parser<R> {
     /// A parameter value: a scalar or a bracketed array (§1.7 rule 6).
     fn value(&mut self, spec: Option<&RequestSpec>, token: &RString) -> Result<Value, Failure> {
         let v = match self.peek() {
-            TokenKind::Int(v) => Value::Int(v),
-            TokenKind::Float(v) => Value::Float(v),
+            TokenKind::Int(_) | TokenKind::Float(_) => return Ok(self.loose_value(spec, token)),
             TokenKind::Str => Value::Str(self.take_string()),
             TokenKind::LBracket => {
                 return Ok(match self.array(spec)? {
@@ -746,6 +883,46 @@ impl<R: Read> Parser<R> {
         };
         self.bump();
         Ok(v)
+    }
+
+    /// A number as a parameter value. More numbers after it are a loose array, which RISpec does not allow
+    /// (§1.7 rule 6) and RiCPP reads as an array: kept, with a warning.
+    fn loose_value(&mut self, spec: Option<&RequestSpec>, token: &RString) -> Value {
+        let first = self.span();
+        self.nums.clear();
+        let mut n = 0;
+        loop {
+            match self.peek() {
+                TokenKind::Int(v) => self.nums.push_int(v),
+                TokenKind::Float(v) => self.nums.push_float(v),
+                _ => break,
+            }
+            self.bump();
+            n += 1;
+        }
+        let nums = &self.nums;
+        if n == 1 {
+            return if nums.real {
+                Value::Float(nums.floats[0])
+            } else {
+                Value::Int(nums.ints[0])
+            };
+        }
+        let owner = spec.map_or(String::new(), |s| format!(" of {}", s.name));
+        let message = format!(
+            "parameter \"{}\"{owner} has {n} numbers without brackets: RISpec allows one value without brackets \
+             (§1.7 rule 6); read as an array, as RiCPP does",
+            token.to_string_lossy()
+        );
+        self.warnings.push(Failure {
+            span: self.span_from(first),
+            message,
+        });
+        if nums.real {
+            Value::Floats(nums.floats.clone())
+        } else {
+            Value::Ints(nums.ints.clone())
+        }
     }
 
     /// The end of a request without a parameter list: the next token must start a request.
@@ -799,6 +976,10 @@ impl<R: Read> Parser<R> {
             params: ParamList(params),
         }))
     }
+}
+
+fn is_numeric(ty: ArgType) -> bool {
+    matches!(ty, ArgType::Int | ArgType::Float | ArgType::GroupFloat)
 }
 
 fn in_request(spec: Option<&RequestSpec>, what: String) -> String {

@@ -36,7 +36,9 @@ pub fn run(
                         return write_failed(err, e);
                     }
                     super::report(err, &inp.name, &e);
-                    status = status.max(ExitStatus::Errors);
+                    if e.is_error() {
+                        status = status.max(ExitStatus::Errors);
+                    }
                 }
             }
         }

@@ -1,18 +1,26 @@
 pub mod json;
 pub mod stats;
 
-use rib_lexer::ParseError;
+use rib_lexer::{ParseError, Severity};
 use std::io::Write;
 
 /// `file:line:col: error: message` (a byte offset where there is no line, as in binary input).
 pub fn report(err: &mut dyn Write, file: &str, e: &ParseError) {
+    let level = match e.severity {
+        Severity::Error => "error",
+        Severity::Warning => "warning",
+    };
     let _ = if e.span.line > 0 {
         writeln!(
             err,
-            "{file}:{}:{}: error: {}",
+            "{file}:{}:{}: {level}: {}",
             e.span.line, e.span.col, e.message
         )
     } else {
-        writeln!(err, "{file}: byte {}: error: {}", e.span.offset, e.message)
+        writeln!(
+            err,
+            "{file}: byte {}: {level}: {}",
+            e.span.offset, e.message
+        )
     };
 }

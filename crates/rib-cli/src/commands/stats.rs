@@ -16,6 +16,7 @@ pub struct Stats {
     pub primitives: u64,
     pub values: u64,
     pub errors: u64,
+    pub warnings: u64,
     by_id: Vec<u64>,
     unknown: BTreeMap<String, u64>,
 }
@@ -110,8 +111,12 @@ pub fn run(
                 Ok(r) => st.add(&r.value),
                 Err(e) => {
                     super::report(err, &inp.name, &e);
-                    st.errors += 1;
-                    status = status.max(ExitStatus::Errors);
+                    if e.is_error() {
+                        st.errors += 1;
+                        status = status.max(ExitStatus::Errors);
+                    } else {
+                        st.warnings += 1;
+                    }
                 }
             }
         }
@@ -142,8 +147,9 @@ fn to_json(all: &[(String, Stats)]) -> String {
         push_str(&mut out, name);
         let _ = write!(
             out,
-            ",\"bytes\":{},\"requests\":{},\"frames\":{},\"primitives\":{},\"values\":{},\"errors\":{},\"by_request\":{{",
-            st.bytes, st.requests, st.frames, st.primitives, st.values, st.errors
+            ",\"bytes\":{},\"requests\":{},\"frames\":{},\"primitives\":{},\"values\":{},\"errors\":{},\"warnings\":{},\"by_request\":{{",
+            st.bytes, st.requests, st.frames, st.primitives, st.values, st.errors,
+            st.warnings
         );
         for (k, (name, n)) in st.by_request().iter().enumerate() {
             if k > 0 {
@@ -172,6 +178,7 @@ fn to_table(all: &[(String, Stats)]) -> String {
             ("primitives", st.primitives),
             ("values", st.values),
             ("errors", st.errors),
+            ("warnings", st.warnings),
         ] {
             let _ = writeln!(out, "  {label:<11} {n:>12}");
         }
