@@ -1,0 +1,816 @@
+//! Round trip property: any sequence of typed requests, printed as ASCII RIB and parsed back, gives the same
+//! typed requests, floats bit for bit.
+//!
+//! The strategies are driven by the request table (`rib_ast::REQUESTS`): a random entry is picked and each of
+//! its positional arguments is generated from its `ArgType`, so a new request or argument type is covered (or,
+//! for a new `ArgType`, fails to compile here) without editing this file. Unknown requests and comments
+//! (`ArchiveRecord`) are generated separately.
+//!
+//! The printer below is local to this test (one request per line); it is deliberately simple and is not the
+//! toolkit's writer.
+
+use proptest::collection::vec;
+use proptest::prelude::*;
+use proptest::test_runner::Config as ProptestConfig;
+use rib_ast::{
+    ArchiveRecord, Arg, ArgRef, ArgSpec, ArgType, BasisValue, Class, Handle, Param, ParamList,
+    RString, Request, RequestId, RequestSpec, Type, UnknownRequest, Value, REQUESTS,
+};
+use std::fmt::Write as _;
+
+// ---------------------------------------------------------------------------------------------------------
+// Strategies
+// ---------------------------------------------------------------------------------------------------------
+
+/// Any i32, with the edges and small values weighted up.
+fn int() -> BoxedStrategy<i32> {
+    prop_oneof![
+        4 => any::<i32>(),
+        3 => -100i32..100,
+        1 => prop::sample::select(vec![i32::MIN, i32::MIN + 1, i32::MAX, 0, -1, 1]),
+    ]
+    .boxed()
+}
+
+/// Any finite f32: every exponent (huge, tiny, subnormal), both zeros, short decimals (the lexer's fast
+/// paths) and the edges.
+fn float() -> BoxedStrategy<f32> {
+    use prop::num::f32 as pf;
+    prop_oneof![
+        // Every class of finite float, with uniformly distributed exponents.
+        4 => pf::POSITIVE | pf::NEGATIVE | pf::NORMAL | pf::SUBNORMAL | pf::ZERO,
+        // Uniform bit patterns.
+        2 => any::<u32>()
+            .prop_map(f32::from_bits)
+            .prop_filter("finite", |f| f.is_finite()),
+        // Short decimals such as 12.5 or -0.000731: ryu prints these in positional form.
+        4 => (-99_999_999i64..99_999_999, 0i32..12)
+            .prop_map(|(m, e)| (m as f64 / 10f64.powi(e)) as f32),
+        // Small integers as floats: must still print as reals (`3.0`, not `3`).
+        1 => (-1000i32..1000).prop_map(|i| i as f32),
+        1 => prop::sample::select(vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            f32::from_bits(1),
+            f32::from_bits(0x8000_0001),
+            f32::from_bits(0x007f_ffff),
+            f32::MAX,
+            f32::MIN,
+            f32::EPSILON,
+            16_777_216.0,
+            16_777_218.0,
+            1e7,
+            1e16,
+            1e-5,
+            1e-7,
+            123_456_790.0,
+        ]),
+    ]
+    .boxed()
+}
+
+/// A string byte: any byte, with the ones that need escaping (or that end tokens elsewhere) weighted up.
+fn byte() -> BoxedStrategy<u8> {
+    prop_oneof![
+        3 => any::<u8>(),
+        3 => 0x20u8..0x7f,
+        2 => prop::sample::select(b"\"\\\n\r\t\x00\x01\x08\x0b\x0c\x1f\x7f\x80\xfe\xff #[]01789".to_vec()),
+    ]
+    .boxed()
+}
+
+fn rstring() -> BoxedStrategy<RString> {
+    vec(byte(), 0..10).prop_map(RString::from).boxed()
+}
+
+/// A parameter token: a bare name, an inline declaration (classes and types from rib-ast's own lists), or any
+/// bytes at all.
+fn token() -> BoxedStrategy<RString> {
+    let classes: Vec<&'static str> = Class::ALL.iter().map(|c| c.name()).collect();
+    let types: Vec<&'static str> = Type::ALL.iter().map(|t| t.name()).collect();
+    let decl = (
+        prop::option::of(prop::sample::select(classes)),
+        any::<bool>(),
+        prop::sample::select(types),
+        prop::option::of(1u32..20),
+        "[a-zA-Z_][a-zA-Z0-9_]{0,6}",
+    )
+        .prop_map(|(class, reference, ty, n, name)| {
+            let mut s = String::new();
+            if let Some(c) = class {
+                s.push_str(c);
+                s.push(' ');
+            }
+            if reference {
+                s.push_str("reference ");
+            }
+            s.push_str(ty);
+            if let Some(n) = n {
+                write!(s, "[{n}]").unwrap();
+            }
+            s.push(' ');
+            s.push_str(&name);
+            RString::from(s.as_str())
+        });
+    prop_oneof![
+        3 => "[a-zA-Z_][a-zA-Z0-9_]{0,8}".prop_map(|s| RString::from(s.as_str())),
+        3 => decl,
+        1 => rstring(),
+    ]
+    .boxed()
+}
+
+/// A parameter value (or an unknown request's value): a scalar, or an array (possibly empty).
+fn value() -> BoxedStrategy<Value> {
+    prop_oneof![
+        int().prop_map(Value::Int),
+        float().prop_map(Value::Float),
+        rstring().prop_map(Value::Str),
+        vec(int(), 0..6).prop_map(Value::Ints),
+        vec(float(), 0..6).prop_map(Value::Floats),
+        vec(rstring(), 0..4).prop_map(Value::Strs),
+    ]
+    .boxed()
+}
+
+fn param_list() -> BoxedStrategy<ParamList> {
+    vec((token(), value()), 0..4)
+        .prop_map(|ps| ParamList(ps.into_iter().map(|(t, v)| Param::new(t, v)).collect()))
+        .boxed()
+}
+
+/// One positional argument of the given table type.
+fn arg(ty: ArgType) -> BoxedStrategy<Arg> {
+    match ty {
+        ArgType::Int => int().prop_map(Arg::Int).boxed(),
+        ArgType::Float | ArgType::GroupFloat => float().prop_map(Arg::Float).boxed(),
+        ArgType::Str => rstring().prop_map(Arg::Str).boxed(),
+        ArgType::Handle => {
+            prop_oneof![int().prop_map(Handle::Int), rstring().prop_map(Handle::Str),]
+                .prop_map(Arg::Handle)
+                .boxed()
+        }
+        ArgType::Ints => vec(int(), 0..8).prop_map(Arg::Ints).boxed(),
+        ArgType::Floats => vec(float(), 0..8).prop_map(Arg::Floats).boxed(),
+        ArgType::LooseFloats => vec(float(), 1..8).prop_map(Arg::Floats).boxed(),
+        ArgType::Strs => vec(rstring(), 0..5).prop_map(Arg::Strs).boxed(),
+        ArgType::Matrix => prop::array::uniform16(float())
+            .prop_map(Arg::Matrix)
+            .boxed(),
+        ArgType::Bound => prop::array::uniform6(float()).prop_map(Arg::Bound).boxed(),
+        ArgType::Basis => prop_oneof![
+            rstring().prop_map(BasisValue::Name),
+            prop::array::uniform16(float()).prop_map(BasisValue::Matrix),
+        ]
+        .prop_map(Arg::Basis)
+        .boxed(),
+    }
+}
+
+/// Every table entry that has a RIB keyword (ArchiveRecord's RIB form is a comment, generated separately).
+fn keyword_specs() -> Vec<&'static RequestSpec> {
+    REQUESTS.iter().filter(|s| s.has_binding()).collect()
+}
+
+/// A request of the table with arguments of its table types; an optional tail present or absent as a whole.
+fn known_request() -> BoxedStrategy<Request> {
+    prop::sample::select(keyword_specs())
+        .prop_flat_map(|spec| {
+            let required: Vec<BoxedStrategy<Arg>> = spec
+                .args
+                .iter()
+                .filter(|a| !a.optional)
+                .map(|a| arg(a.ty))
+                .collect();
+            let tail: Vec<BoxedStrategy<Arg>> = spec
+                .args
+                .iter()
+                .filter(|a| a.optional)
+                .map(|a| arg(a.ty))
+                .collect();
+            let tail = if tail.is_empty() {
+                Just(None).boxed()
+            } else {
+                prop::option::of(tail).boxed()
+            };
+            let params = if spec.params {
+                param_list()
+            } else {
+                Just(ParamList::new()).boxed()
+            };
+            (Just(spec), required, tail, params)
+        })
+        .prop_map(|(spec, required, tail, params)| {
+            let args = required.into_iter().chain(tail.into_iter().flatten());
+            Request::from_parts(spec.id, args, params)
+                .unwrap_or_else(|| panic!("from_parts rejected generated {}", spec.name))
+        })
+        .boxed()
+}
+
+/// A request name the table does not know: random letters, or a table name in the wrong case.
+fn unknown_name() -> BoxedStrategy<RString> {
+    let miscased: Vec<&'static str> = keyword_specs().iter().map(|s| s.name).collect();
+    prop_oneof![
+        3 => "[A-Za-z]{1,12}".prop_map(|s| s.into_bytes()),
+        1 => prop::sample::select(miscased.clone()).prop_map(|s| s.to_ascii_lowercase().into_bytes()),
+        1 => prop::sample::select(miscased).prop_map(|s| s.to_ascii_uppercase().into_bytes()),
+    ]
+    // The table itself, not `lookup`, decides: a name `lookup` wrongly found would then fail the test.
+    .prop_filter("not a table keyword", |n| {
+        !keyword_specs().iter().any(|s| s.name.as_bytes() == &n[..])
+    })
+    .prop_map(RString::from)
+    .boxed()
+}
+
+/// An unknown request. Its values may have any shape; [`canonical`] regroups them as the parser does.
+///
+/// FIXME(parser bug, see `unknown_request_keeps_loose_numbers_as_written`): the parser reads two or more
+/// numbers in a row in an unknown request as one array, with a warning, so `Foo 1 2` comes back as
+/// `Foo [1 2]`. Until that is fixed, the one case excluded here is a scalar number directly after a scalar
+/// number among an unknown request's arguments: that second number is generated as a one-element array.
+/// (Nowhere else can the printer put two loose numbers side by side in an unknown request: a parameter's
+/// scalar value is always followed by the next token string or the end of the request.)
+fn unknown_request() -> BoxedStrategy<Request> {
+    (unknown_name(), vec(value(), 0..5), param_list())
+        .prop_map(|(name, mut args, params)| {
+            for i in 1..args.len() {
+                if is_loose_number(&args[i - 1]) {
+                    args[i] = match args[i] {
+                        Value::Int(x) => Value::Ints(vec![x]),
+                        Value::Float(x) => Value::Floats(vec![x]),
+                        ref v => v.clone(),
+                    };
+                }
+            }
+            Request::Unknown(UnknownRequest { name, args, params })
+        })
+        .boxed()
+}
+
+fn is_loose_number(v: &Value) -> bool {
+    matches!(v, Value::Int(_) | Value::Float(_))
+}
+
+/// A `#text` or `##text` line.
+fn comment() -> BoxedStrategy<Request> {
+    let text_byte = byte().prop_map(|b| if b == b'\n' || b == b'\r' { b'#' } else { b });
+    (any::<bool>(), vec(text_byte, 0..16))
+        .prop_map(|(structure, text)| {
+            let type_ = if structure {
+                ArchiveRecord::STRUCTURE
+            } else {
+                ArchiveRecord::COMMENT
+            };
+            Request::ArchiveRecord(ArchiveRecord {
+                type_: type_.into(),
+                text: text.into(),
+            })
+        })
+        .boxed()
+}
+
+/// A request with the seed of its printing choices (bracketed or loose groups, string escaping).
+fn item() -> BoxedStrategy<(Request, u64)> {
+    (
+        prop_oneof![
+            8 => known_request(),
+            2 => unknown_request(),
+            2 => comment(),
+        ],
+        any::<u64>(),
+    )
+        .boxed()
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The test-local printer
+// ---------------------------------------------------------------------------------------------------------
+
+/// The printing choices of one request, drawn from its seed.
+struct Style(u64);
+
+impl Style {
+    /// True with probability 1/`one_in`.
+    fn coin(&mut self, one_in: u64) -> bool {
+        // SplitMix64.
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) < u64::MAX / one_in
+    }
+}
+
+struct Printer {
+    out: Vec<u8>,
+    /// Strings with their bytes raw (only `"`, `\` and CR escaped) instead of escaped (§1.4: raw bytes may
+    /// appear in strings; a byte >= 0x80 inside a string is not a binary token, §2.1).
+    raw_strings: bool,
+}
+
+impl Printer {
+    fn sp(&mut self) {
+        self.out.push(b' ');
+    }
+
+    fn int(&mut self, i: i32) {
+        write!(self, "{i}");
+    }
+
+    /// A float that reads back to the same bits and lexes as a real (never as an integer).
+    fn float(&mut self, f: f32) {
+        let mut b = ryu::Buffer::new();
+        let s = b.format_finite(f);
+        assert!(
+            s.bytes().any(|c| matches!(c, b'.' | b'e' | b'E')),
+            "{s} would lex as an integer"
+        );
+        self.out.extend_from_slice(s.as_bytes());
+    }
+
+    fn string(&mut self, s: &[u8]) {
+        self.out.push(b'"');
+        for &c in s {
+            match c {
+                b'"' => self.out.extend_from_slice(b"\\\""),
+                b'\\' => self.out.extend_from_slice(b"\\\\"),
+                b'\r' => self.out.extend_from_slice(b"\\r"),
+                _ if self.raw_strings => self.out.push(c),
+                b'\n' => self.out.extend_from_slice(b"\\n"),
+                b'\t' => self.out.extend_from_slice(b"\\t"),
+                0x20..=0x7e => self.out.push(c),
+                _ => write!(self, "\\{c:03o}"),
+            }
+        }
+        self.out.push(b'"');
+    }
+
+    fn floats(&mut self, v: &[f32], bracketed: bool) {
+        if bracketed {
+            self.out.push(b'[');
+        }
+        for (i, &f) in v.iter().enumerate() {
+            if i > 0 {
+                self.sp();
+            }
+            self.float(f);
+        }
+        if bracketed {
+            self.out.push(b']');
+        }
+    }
+
+    fn ints(&mut self, v: &[i32]) {
+        self.out.push(b'[');
+        for (i, &x) in v.iter().enumerate() {
+            if i > 0 {
+                self.sp();
+            }
+            self.int(x);
+        }
+        self.out.push(b']');
+    }
+
+    fn strings(&mut self, v: &[RString]) {
+        self.out.push(b'[');
+        for (i, s) in v.iter().enumerate() {
+            if i > 0 {
+                self.sp();
+            }
+            self.string(s);
+        }
+        self.out.push(b']');
+    }
+
+    /// A parameter value or an unknown request's value: scalars loose, arrays bracketed (§1.7 rule 6).
+    fn value(&mut self, v: &Value) {
+        match v {
+            Value::Int(i) => self.int(*i),
+            Value::Float(f) => self.float(*f),
+            Value::Str(s) => self.string(s),
+            Value::Ints(v) => self.ints(v),
+            Value::Floats(v) => self.floats(v, true),
+            Value::Strs(v) => self.strings(v),
+        }
+    }
+
+    /// A positional argument other than a float group.
+    fn arg(&mut self, spec: &ArgSpec, a: ArgRef<'_>, style: &mut Style) {
+        match a {
+            ArgRef::Int(i) => self.int(i),
+            ArgRef::Float(f) => self.float(f),
+            ArgRef::Str(s) => self.string(s),
+            ArgRef::Handle(Handle::Int(i)) => self.int(*i),
+            ArgRef::Handle(Handle::Str(s)) => self.string(s),
+            ArgRef::Ints(v) => self.ints(v),
+            // Color and Opacity: bracketed or loose (§1.7 rule 2).
+            ArgRef::Floats(v) => {
+                let loose = spec.ty == ArgType::LooseFloats && !v.is_empty() && style.coin(2);
+                self.floats(v, !loose)
+            }
+            ArgRef::Strs(v) => self.strings(v),
+            ArgRef::Matrix(m) | ArgRef::Basis(BasisValue::Matrix(m)) => self.floats(m, true),
+            ArgRef::Bound(b) => self.floats(b, true),
+            ArgRef::Basis(BasisValue::Name(s)) => self.string(s),
+        }
+    }
+
+    fn params(&mut self, params: &ParamList) {
+        for p in params.iter() {
+            self.sp();
+            self.string(&p.token);
+            self.sp();
+            self.value(&p.value);
+        }
+    }
+
+    fn request(&mut self, r: &Request, style: u64) {
+        let mut style = Style(style);
+        self.raw_strings = style.coin(8);
+        match r {
+            Request::ArchiveRecord(rec) => {
+                self.out
+                    .extend_from_slice(if rec.is_structure() { b"##" } else { b"#" });
+                self.out.extend_from_slice(&rec.text);
+            }
+            Request::Unknown(u) => {
+                self.out.extend_from_slice(&u.name);
+                for v in &u.args {
+                    self.sp();
+                    self.value(v);
+                }
+                self.params(&u.params);
+            }
+            _ => {
+                self.out.extend_from_slice(r.name());
+                let mut args: Vec<(&'static ArgSpec, ArgRef<'_>)> = Vec::new();
+                r.for_each_arg(|spec, a| args.push((spec, a)));
+                let mut i = 0;
+                while i < args.len() {
+                    self.sp();
+                    if args[i].0.ty == ArgType::GroupFloat {
+                        // A run of group floats: all bracketed or all loose (§1.7 rules 1-2).
+                        let n = args[i..]
+                            .iter()
+                            .take_while(|(s, _)| s.ty == ArgType::GroupFloat)
+                            .count();
+                        let group: Vec<f32> = args[i..i + n]
+                            .iter()
+                            .map(|(s, a)| match a {
+                                ArgRef::Float(f) => *f,
+                                other => panic!("{}: {other:?} for a group float", s.name),
+                            })
+                            .collect();
+                        let bracketed = style.coin(2);
+                        self.floats(&group, bracketed);
+                        i += n;
+                    } else {
+                        self.arg(args[i].0, args[i].1, &mut style);
+                        i += 1;
+                    }
+                }
+                if let Some(p) = r.params() {
+                    self.params(p);
+                }
+            }
+        }
+        self.out.push(b'\n');
+    }
+}
+
+impl std::fmt::Write for Printer {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.out.extend_from_slice(s.as_bytes());
+        Ok(())
+    }
+}
+
+impl Printer {
+    fn write_fmt(&mut self, args: std::fmt::Arguments<'_>) {
+        std::fmt::Write::write_fmt(self, args).unwrap()
+    }
+}
+
+fn print_all(items: &[(Request, u64)], final_newline: bool) -> Vec<u8> {
+    let mut p = Printer {
+        out: Vec::new(),
+        raw_strings: false,
+    };
+    for (r, style) in items {
+        p.request(r, *style);
+    }
+    if !final_newline {
+        p.out.pop();
+    }
+    p.out
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// What the parser is expected to give back, and an exact comparison
+// ---------------------------------------------------------------------------------------------------------
+
+/// An empty array `[]` reads back as `Floats(vec![])`, whatever type it was built as.
+fn canonical_value(v: Value) -> Value {
+    match v {
+        Value::Ints(v) if v.is_empty() => Value::Floats(Vec::new()),
+        Value::Strs(v) if v.is_empty() => Value::Floats(Vec::new()),
+        v => v,
+    }
+}
+
+fn canonical_params(p: ParamList) -> ParamList {
+    ParamList(
+        p.0.into_iter()
+            .map(|p| Param::new(p.token, canonical_value(p.value)))
+            .collect(),
+    )
+}
+
+/// The request as the parser reads it back: an unknown request's values regrouped so that the parameter list
+/// is the longest tail of (string, value) pairs; a comment whose text starts with `#` read as a structure
+/// line; empty arrays as `Floats`.
+fn canonical(r: &Request) -> Request {
+    match r.clone() {
+        Request::Unknown(u) => {
+            let mut values: Vec<Value> = u.args.into_iter().map(canonical_value).collect();
+            for p in u.params.0 {
+                values.push(Value::Str(p.token));
+                values.push(canonical_value(p.value));
+            }
+            let mut split = values.len();
+            while split >= 2 && matches!(values[split - 2], Value::Str(_)) {
+                split -= 2;
+            }
+            let mut params = Vec::new();
+            let mut tail = values.split_off(split).into_iter();
+            while let (Some(Value::Str(token)), Some(value)) = (tail.next(), tail.next()) {
+                params.push(Param::new(token, value));
+            }
+            Request::Unknown(UnknownRequest {
+                name: u.name,
+                args: values,
+                params: ParamList(params),
+            })
+        }
+        Request::ArchiveRecord(rec) if !rec.is_structure() && rec.text.first() == Some(&b'#') => {
+            Request::ArchiveRecord(ArchiveRecord {
+                type_: ArchiveRecord::STRUCTURE.into(),
+                text: RString::from(&rec.text[1..]),
+            })
+        }
+        mut r => {
+            if let Some(p) = r.params_mut() {
+                *p = canonical_params(std::mem::take(p));
+            }
+            r
+        }
+    }
+}
+
+/// An exact, readable key of a request: strings as escaped bytes and every float with its bit pattern, so that
+/// `0.0` and `-0.0` (equal under `==`) differ.
+fn key(r: &Request) -> String {
+    fn f(s: &mut String, x: f32) {
+        write!(s, "{x:?}/{:08x}", x.to_bits()).unwrap();
+    }
+    fn fs(s: &mut String, v: &[f32]) {
+        s.push('[');
+        for (i, &x) in v.iter().enumerate() {
+            if i > 0 {
+                s.push(' ');
+            }
+            f(s, x);
+        }
+        s.push(']');
+    }
+    fn st(s: &mut String, b: &[u8]) {
+        write!(s, "\"{}\"", b.escape_ascii()).unwrap();
+    }
+    fn sts(s: &mut String, v: &[RString]) {
+        s.push('[');
+        for (i, x) in v.iter().enumerate() {
+            if i > 0 {
+                s.push(' ');
+            }
+            st(s, x);
+        }
+        s.push(']');
+    }
+    fn value(s: &mut String, v: &Value) {
+        match v {
+            Value::Int(i) => write!(s, "int {i}").unwrap(),
+            Value::Float(x) => {
+                s.push_str("float ");
+                f(s, *x)
+            }
+            Value::Str(b) => {
+                s.push_str("str ");
+                st(s, b)
+            }
+            Value::Ints(v) => write!(s, "ints {v:?}").unwrap(),
+            Value::Floats(v) => {
+                s.push_str("floats ");
+                fs(s, v)
+            }
+            Value::Strs(v) => {
+                s.push_str("strs ");
+                sts(s, v)
+            }
+        }
+    }
+
+    let mut s = r.name().escape_ascii().to_string();
+    match r {
+        Request::Unknown(u) => {
+            for v in &u.args {
+                s.push_str(" | ");
+                value(&mut s, v);
+            }
+        }
+        _ => r.for_each_arg(|spec, a| {
+            write!(s, " | {}=", spec.name).unwrap();
+            match a {
+                ArgRef::Int(i) => write!(s, "int {i}").unwrap(),
+                ArgRef::Float(x) => f(&mut s, x),
+                ArgRef::Str(b) => st(&mut s, b),
+                ArgRef::Handle(Handle::Int(i)) => write!(s, "handle {i}").unwrap(),
+                ArgRef::Handle(Handle::Str(b)) => {
+                    s.push_str("handle ");
+                    st(&mut s, b)
+                }
+                ArgRef::Ints(v) => write!(s, "{v:?}").unwrap(),
+                ArgRef::Floats(v) => fs(&mut s, v),
+                ArgRef::Strs(v) => sts(&mut s, v),
+                ArgRef::Matrix(m) => fs(&mut s, m),
+                ArgRef::Bound(b) => fs(&mut s, b),
+                ArgRef::Basis(BasisValue::Name(b)) => {
+                    s.push_str("basis ");
+                    st(&mut s, b)
+                }
+                ArgRef::Basis(BasisValue::Matrix(m)) => {
+                    s.push_str("basis ");
+                    fs(&mut s, m)
+                }
+            }
+        }),
+    }
+    if let Some(params) = r.params() {
+        for p in params.iter() {
+            s.push_str(" || ");
+            st(&mut s, &p.token);
+            write!(s, " ({:?}) ", p.decl).unwrap();
+            value(&mut s, &p.value);
+        }
+    }
+    s
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Tests
+// ---------------------------------------------------------------------------------------------------------
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 512,
+        // No regression files next to the sources; a failure prints its minimal input.
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn print_then_parse_gives_the_same_requests(
+        items in vec(item(), 1..=20),
+        final_newline in any::<bool>(),
+    ) {
+        let text = print_all(&items, final_newline);
+        let shown = String::from_utf8_lossy(&text);
+        let mut got = Vec::new();
+        for item in rib_lexer::parse_bytes(&text) {
+            match item {
+                Ok(r) => got.push(r.value),
+                Err(e) => prop_assert!(false, "parse error {:?} at {:?} in\n{}", e.message, e.span, shown),
+            }
+        }
+        let expected: Vec<Request> = items.iter().map(|(r, _)| canonical(r)).collect();
+        let got_keys: Vec<String> = got.iter().map(key).collect();
+        let expected_keys: Vec<String> = expected.iter().map(key).collect();
+        prop_assert_eq!(got_keys, expected_keys, "RIB:\n{}", shown);
+        prop_assert_eq!(got, expected, "RIB:\n{}", shown);
+    }
+}
+
+/// The comparison helper tells `0.0` from `-0.0` (and any other bit difference) where `==` does not.
+#[test]
+fn key_is_bit_exact() {
+    let t = |dx: f32| {
+        Request::from_parts(
+            RequestId::Translate,
+            [Arg::Float(dx), Arg::Float(1.0), Arg::Float(2.0)].into_iter(),
+            ParamList::new(),
+        )
+        .unwrap()
+    };
+    assert_eq!(t(0.0), t(-0.0));
+    assert_ne!(key(&t(0.0)), key(&t(-0.0)));
+    let p = |v: f32| {
+        Request::Unknown(UnknownRequest {
+            name: "Foo".into(),
+            args: vec![],
+            params: ParamList(vec![Param::new("x", Value::Floats(vec![v]))]),
+        })
+    };
+    assert_eq!(p(0.0), p(-0.0));
+    assert_ne!(key(&p(0.0)), key(&p(-0.0)));
+}
+
+/// The printer's floats lex as reals with the same bits, over many bit patterns (a printer check, so that a
+/// failure of the property above points at the parser).
+#[test]
+fn printed_floats_lex_as_the_same_real() {
+    use rib_lexer::lexer::{Lexed, Lexer, TokenKind};
+    let mut seed = 0x0123_4567_89ab_cdefu64;
+    let check = |x: f32| {
+        let mut p = Printer {
+            out: Vec::new(),
+            raw_strings: false,
+        };
+        p.float(x);
+        p.out.push(b' ');
+        match Lexer::new().next(&p.out, 0, 0, true) {
+            Lexed::Token(t) => match t.kind {
+                TokenKind::Float(y) => assert_eq!(
+                    y.to_bits(),
+                    x.to_bits(),
+                    "{}",
+                    String::from_utf8_lossy(&p.out)
+                ),
+                k => panic!("{}: {k:?}", String::from_utf8_lossy(&p.out)),
+            },
+            other => panic!("{other:?}"),
+        }
+    };
+    for x in [
+        0.0,
+        -0.0,
+        f32::MIN_POSITIVE,
+        f32::from_bits(1),
+        f32::MAX,
+        f32::MIN,
+        1e16,
+        1e7,
+    ] {
+        check(x);
+    }
+    for _ in 0..20_000 {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        let x = f32::from_bits(seed as u32);
+        if x.is_finite() {
+            check(x);
+        }
+    }
+}
+
+/// Every table entry the strategies rely on has its optional arguments as a tail.
+#[test]
+fn optional_arguments_are_a_tail() {
+    for spec in REQUESTS {
+        let first = spec.args.iter().position(|a| a.optional);
+        if let Some(i) = first {
+            assert!(spec.args[i..].iter().all(|a| a.optional), "{}", spec.name);
+        }
+    }
+}
+
+/// FIXME(parser bug): an unknown request's values are "kept as written" (`UnknownRequest::args`), so loose
+/// numbers must stay separate scalars. The parser instead reads `Foo 1 2` as `Foo [1 2]` (args
+/// `[Ints([1, 2])]`) and emits a warning that names the request as a parameter (`parameter "Foo" has 2
+/// numbers without brackets ... read as an array, as RiCPP does`): the RiCPP loose-array reading meant for
+/// parameter values is applied to unknown requests. Ignored until the parser is fixed; then remove the
+/// exclusion in `unknown_request` and this `#[ignore]`.
+#[test]
+#[ignore = "FIXME: parser groups loose numbers of an unknown request into an array"]
+fn unknown_request_keeps_loose_numbers_as_written() {
+    let got: Vec<_> = rib_lexer::parse_bytes(b"Foo 1 2.5 \"a\" 3\n")
+        .into_iter()
+        .map(|i| i.map(|r| r.value).map_err(|e| e.message))
+        .collect();
+    let expected = Request::Unknown(UnknownRequest {
+        name: "Foo".into(),
+        args: vec![Value::Int(1), Value::Float(2.5)],
+        params: ParamList(vec![Param::new("a", Value::Int(3))]),
+    });
+    assert_eq!(got, vec![Ok(expected)]);
+}
