@@ -62,12 +62,12 @@ fn shared_corpus_parses() {
         let known = KNOWN_ERRORS.iter().find(|k| k.0 == name);
         let marked_invalid = notes.to_ascii_lowercase().contains("invalid");
         match known {
-            Some(&(_, n, phrase, _)) => {
-                if errors.len() != n || !errors.iter().all(|e| e.contains(phrase)) {
-                    failures.push(format!(
-                        "{name}: expected {n} errors with \"{phrase}\", got {errors:#?}"
-                    ));
-                }
+            Some(&(_, n, phrase, _))
+                if errors.len() != n || !errors.iter().all(|e| e.contains(phrase)) =>
+            {
+                failures.push(format!(
+                    "{name}: expected {n} errors with \"{phrase}\", got {errors:#?}"
+                ));
             }
             None if marked_invalid && errors.is_empty() => failures.push(format!(
                 "{name}: marked invalid in MANIFEST.tsv ({notes}) but parsed clean"
@@ -75,7 +75,7 @@ fn shared_corpus_parses() {
             None if !marked_invalid && !errors.is_empty() => {
                 failures.push(format!("{name}: {errors:#?}"))
             }
-            None => {}
+            _ => {}
         }
     }
     println!(

@@ -230,32 +230,10 @@ fn unknown_name() -> BoxedStrategy<RString> {
 }
 
 /// An unknown request. Its values may have any shape; [`canonical`] regroups them as the parser does.
-///
-/// FIXME(parser bug, see `unknown_request_keeps_loose_numbers_as_written`): the parser reads two or more
-/// numbers in a row in an unknown request as one array, with a warning, so `Foo 1 2` comes back as
-/// `Foo [1 2]`. Until that is fixed, the one case excluded here is a scalar number directly after a scalar
-/// number among an unknown request's arguments: that second number is generated as a one-element array.
-/// (Nowhere else can the printer put two loose numbers side by side in an unknown request: a parameter's
-/// scalar value is always followed by the next token string or the end of the request.)
 fn unknown_request() -> BoxedStrategy<Request> {
     (unknown_name(), vec(value(), 0..5), param_list())
-        .prop_map(|(name, mut args, params)| {
-            for i in 1..args.len() {
-                if is_loose_number(&args[i - 1]) {
-                    args[i] = match args[i] {
-                        Value::Int(x) => Value::Ints(vec![x]),
-                        Value::Float(x) => Value::Floats(vec![x]),
-                        ref v => v.clone(),
-                    };
-                }
-            }
-            Request::Unknown(UnknownRequest { name, args, params })
-        })
+        .prop_map(|(name, args, params)| Request::Unknown(UnknownRequest { name, args, params }))
         .boxed()
-}
-
-fn is_loose_number(v: &Value) -> bool {
-    matches!(v, Value::Int(_) | Value::Float(_))
 }
 
 /// A `#text` or `##text` line.
@@ -794,14 +772,9 @@ fn optional_arguments_are_a_tail() {
     }
 }
 
-/// FIXME(parser bug): an unknown request's values are "kept as written" (`UnknownRequest::args`), so loose
-/// numbers must stay separate scalars. The parser instead reads `Foo 1 2` as `Foo [1 2]` (args
-/// `[Ints([1, 2])]`) and emits a warning that names the request as a parameter (`parameter "Foo" has 2
-/// numbers without brackets ... read as an array, as RiCPP does`): the RiCPP loose-array reading meant for
-/// parameter values is applied to unknown requests. Ignored until the parser is fixed; then remove the
-/// exclusion in `unknown_request` and this `#[ignore]`.
+/// An unknown request's values are kept as written: loose numbers stay separate scalars (the RiCPP
+/// loose-array reading is for parameter values only).
 #[test]
-#[ignore = "FIXME: parser groups loose numbers of an unknown request into an array"]
 fn unknown_request_keeps_loose_numbers_as_written() {
     let got: Vec<_> = rib_lexer::parse_bytes(b"Foo 1 2.5 \"a\" 3\n")
         .into_iter()

@@ -20,6 +20,12 @@ macro_rules! wrap {
     };
 }
 
+macro_rules! one {
+    ($x:ident) => {
+        1
+    };
+}
+
 macro_rules! arg_ty {
     (Int) => { i32 };
     (Float) => { f32 };
@@ -122,6 +128,14 @@ macro_rules! define_requests {
                 }
             }
 
+                        /// Builds a typed request from the positional arguments in `args` (drained), as the parser does;
+            /// None when the count or a type does not match the table.
+            pub fn from_vec(id: RequestId, args: &mut Vec<Arg>, params: ParamList) -> ::core::option::Option<Request> {
+                match id {
+                    $( RequestId::$var => $var::from_vec(args, params).map(|r| Request::$var(wrap!($($boxed)?; r))), )*
+                }
+            }
+
             /// Builds a typed request from positional arguments in table order (optional tail arguments may be
             /// absent) and a parameter list. Returns None when an argument does not have its table type.
             pub fn from_parts(id: RequestId, args: impl Iterator<Item = Arg>, params: ParamList)
@@ -169,6 +183,21 @@ macro_rules! define_requests {
                 let mut i = 0;
                 $( f(&specs[i], self.$a.as_arg()); i += 1; )*
                 $( if let Some(v) = &self.$o { f(&specs[i], v.as_arg()); } i += 1; )*
+            }
+
+                        #[allow(unused_mut, unused_variables)]
+            fn from_vec(args: &mut Vec<Arg>, params: ParamList) -> ::core::option::Option<Self> {
+                const REQUIRED: usize = 0 $(+ one!($a))*;
+                const ALL: usize = REQUIRED $(+ one!($o))*;
+                if args.len() < REQUIRED || args.len() > ALL {
+                    return None;
+                }
+
+                let mut args = args.drain(..);
+                $( let $a = ArgField::from_arg(args.next()?)?; )*
+                $( let $o = match args.next() { Some(a) => Some(ArgField::from_arg(a)?), None => None }; )*
+                $( let $p = params; )?
+                Some($var { $($a,)* $($o,)* $($p)? })
             }
 
             #[allow(unused_mut, unused_variables)]

@@ -125,15 +125,18 @@ impl RequestId {
 
 const SLOTS: usize = 1024;
 
-const fn fnv(b: &[u8]) -> u32 {
-    let mut h: u32 = 0x811c_9dc5;
-    let mut i = 0;
-    while i < b.len() {
-        h ^= b[i] as u32;
-        h = h.wrapping_mul(0x0100_0193);
-        i += 1;
+/// A hash of a request name from its length and three of its bytes: request names differ there, and it
+/// costs the same for `AttributeBegin` as for `Sphere`. Collisions are resolved by probing.
+#[inline(always)]
+const fn name_hash(b: &[u8]) -> u32 {
+    let n = b.len();
+    if n == 0 {
+        return 0;
     }
-    h
+    (n as u32).wrapping_mul(0x9e37_79b1)
+        ^ (b[0] as u32).wrapping_mul(0x85eb_ca77)
+        ^ (b[n / 2] as u32).wrapping_mul(0xc2b2_ae3d)
+        ^ (b[n - 1] as u32).wrapping_mul(0x27d4_eb2f)
 }
 
 const fn build_index() -> [u16; SLOTS] {
@@ -141,7 +144,7 @@ const fn build_index() -> [u16; SLOTS] {
     let mut i = 0;
     while i < REQUESTS.len() {
         if REQUESTS[i].flags & flags::NO_BINDING == 0 {
-            let mut s = fnv(REQUESTS[i].name.as_bytes()) as usize % SLOTS;
+            let mut s = (name_hash(REQUESTS[i].name.as_bytes()) >> 7) as usize % SLOTS;
             while t[s] != u16::MAX {
                 s = (s + 1) % SLOTS;
             }
@@ -157,7 +160,7 @@ static INDEX: [u16; SLOTS] = build_index();
 /// Finds the request with this RIB keyword (exact, case-sensitive). Requests without a binding are not found.
 #[inline]
 pub fn lookup(name: &[u8]) -> Option<RequestId> {
-    let mut s = fnv(name) as usize % SLOTS;
+    let mut s = (name_hash(name) >> 7) as usize % SLOTS;
     loop {
         let i = INDEX[s];
         if i == u16::MAX {

@@ -100,6 +100,10 @@ pub struct Lexer {
     line: u32,
     /// Absolute offset of the first byte of the current line.
     line_start: u64,
+    /// Fraction digits of the last real read by [`Lexer::number_run`] (0 to 7).
+    frac_guess: usize,
+    /// Whether the last string may hold line breaks (it took the general path).
+    string_breaks: bool,
 }
 
 impl Default for Lexer {
@@ -108,8 +112,42 @@ impl Default for Lexer {
             string: Vec::new(),
             line: 1,
             line_start: 0,
+            frac_guess: 5,
+            string_breaks: false,
         }
     }
+}
+
+const ONES: u64 = 0x0101_0101_0101_0101;
+const HIGHS: u64 = 0x8080_8080_8080_8080;
+
+/// The high bit of each byte of `x` below `n` (exact for the lowest such byte; bytes above it may be marked
+/// by borrows).
+#[inline(always)]
+fn bytes_below(x: u64, n: u8) -> u64 {
+    x.wrapping_sub(ONES * n as u64) & !x & HIGHS
+}
+
+/// The end of a request name that continues at `i`: the first byte that is not a name byte (§1.8), 8 bytes at
+/// a time.
+#[inline(always)]
+fn name_end(buf: &[u8], mut i: usize) -> usize {
+    while let Some(w) = buf.get(i..i + 8) {
+        let x = u64::from_le_bytes(w.try_into().unwrap());
+        let stop = bytes_below(x, 0x21) // whitespace and control bytes
+            | ((x | x.wrapping_add(ONES)) & HIGHS) // 0x7f and above
+            | bytes_below(x ^ (ONES * 0x22), 2) // `"` and `#`
+            | bytes_below(x ^ (ONES * 0x5b), 1) // `[`
+            | bytes_below(x ^ (ONES * 0x5d), 1); // `]`
+        if stop != 0 {
+            return i + (stop.trailing_zeros() / 8) as usize;
+        }
+        i += 8;
+    }
+    while i < buf.len() && is_name_byte(buf[i]) {
+        i += 1;
+    }
+    i
 }
 
 /// A byte that may stand in a request name (§1.8 NAME).
@@ -176,10 +214,7 @@ impl Lexer {
             b'0'..=b'9' | b'+' | b'-' | b'.' => number(buf, pos, eof),
             0x80..=0xff => Some((TokenKind::Error(LexError::BinaryToken(b)), pos + 1)),
             _ if is_name_byte(b) => {
-                let mut e = pos + 1;
-                while e < buf.len() && is_name_byte(buf[e]) {
-                    e += 1;
-                }
+                let e = name_end(buf, pos + 1);
                 if e == buf.len() && !eof {
                     None
                 } else {
@@ -198,7 +233,7 @@ impl Lexer {
             line: self.line,
             col: (base + start as u64 - self.line_start + 1) as u32,
         };
-        if kind == TokenKind::Str {
+        if kind == TokenKind::Str && self.string_breaks {
             // Line breaks inside the string, counted once the string is complete.
             self.count_lines(&buf[start..end], base + start as u64);
         }
@@ -220,7 +255,11 @@ impl Lexer {
         let Numbers { ints, floats, real } = out;
         let mut last = None;
         loop {
-            // The common case, with no bounds checks: `-1.23456 ` with 32 bytes of window to spare.
+            // The common case, with no bounds checks: `-1.23456 ` with 32 bytes of window to spare. The
+            // vector is a local here so that its length stays in a register.
+            let mut fl = std::mem::take(floats);
+            let mut is_real = *real;
+            let mut last_here = last;
             while let Some(w) = buf.get(pos..pos + 32) {
                 let mut j = 0;
                 while j < 8 && w[j] == b' ' {
@@ -241,11 +280,24 @@ impl Lexer {
                 }
                 k += 1;
                 let f0 = k;
-                while k < 28 && w[k].is_ascii_digit() {
-                    mant = mant * 10 + (w[k] - b'0') as u64;
-                    k += 1;
+                // Fraction digits by SWAR. Files print reals with a fixed number of decimals, so the count
+                // is guessed from the last number and only checked: the next position does not wait on the
+                // data.
+                let chunk = u64::from_le_bytes(w[f0..f0 + 8].try_into().unwrap());
+                let non = non_digits(chunk);
+                let guess = self.frac_guess;
+                let frac = if (non & low_bytes(guess + 1)) == 0x80 << (8 * guess) {
+                    guess
+                } else {
+                    let n = (non.trailing_zeros() / 8) as usize;
+                    self.frac_guess = n.min(7);
+                    n
+                };
+                if frac >= 8 {
+                    break;
                 }
-                let frac = k - f0;
+                mant = mant * POW10_U64[frac] + digits_value(chunk, frac);
+                k = f0 + frac;
                 if frac > 8
                     || int_digits + frac == 0
                     || int_digits + frac > 15
@@ -253,19 +305,23 @@ impl Lexer {
                 {
                     break;
                 }
-                let x = mant as f64 * INV10[frac];
+                // mant < 2^50: the signed conversion is exact and one instruction.
+                let x = mant as i64 as f64 * INV10[frac];
                 if (x.to_bits() & 0x1fff_ffff).wrapping_sub(0x1000_0000 - 8) <= 16 {
                     break;
                 }
-                if !*real {
-                    *real = true;
-                    floats.extend(ints.iter().map(|&i| i as f32));
+                if !is_real {
+                    is_real = true;
+                    fl.extend(ints.iter().map(|&i| i as f32));
                     ints.clear();
                 }
-                floats.push(f32::from_bits((x as f32).to_bits() | ((neg as u32) << 31)));
+                fl.push(f32::from_bits((x as f32).to_bits() | ((neg as u32) << 31)));
                 pos += k;
-                last = Some(pos);
+                last_here = Some(pos);
             }
+            *floats = fl;
+            *real = is_real;
+            last = last_here;
             let Some(&b) = buf.get(pos) else {
                 return (pos, last);
             };
@@ -329,7 +385,22 @@ impl Lexer {
     fn string(&mut self, buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
         let out = &mut self.string;
         out.clear();
-        let mut i = start + 1;
+        // Short plain strings ("P", "Cs", "plastic") by a byte loop: no escapes, no line breaks.
+        let body = start + 1;
+        let mut i = body;
+        while i < buf.len() && i < body + 32 {
+            match buf[i] {
+                b'"' => {
+                    out.extend_from_slice(&buf[body..i]);
+                    self.string_breaks = false;
+                    return Some((TokenKind::Str, i + 1));
+                }
+                b'\\' | b'\r' | b'\n' => break,
+                _ => i += 1,
+            }
+        }
+        self.string_breaks = true;
+        let mut i = body;
         loop {
             let Some(j) = memchr::memchr3(b'"', b'\\', b'\r', &buf[i..]) else {
                 return if eof {
@@ -414,7 +485,7 @@ fn comment(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
 }
 
 /// A number (§1.3): int or real by spelling. Returns None when the window ends inside it.
-#[inline(always)]
+#[inline(never)]
 fn number(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
     // Fast path for the common spellings `-12`, `3.25`, `-.5`: at most 8 digits on each side of the point, no
     // exponent, followed by a delimiter. Everything else goes the general way.
@@ -470,6 +541,35 @@ fn number(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usize)> {
 }
 
 const INV10: [f64; 9] = [1.0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8];
+
+const POW10_U64: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+
+/// The high bit of each byte of `chunk` that is not an ASCII digit. Borrows and carries move only toward
+/// later bytes, past the first non-digit, so the lowest set bit is exact.
+#[inline(always)]
+fn non_digits(chunk: u64) -> u64 {
+    let b = chunk.wrapping_sub(0x3030_3030_3030_3030);
+    let a = chunk.wrapping_add(0x4646_4646_4646_4646);
+    (a | b) & 0x8080_8080_8080_8080
+}
+
+/// A mask of the low `n` bytes (n from 1 to 8).
+#[inline(always)]
+fn low_bytes(n: usize) -> u64 {
+    u64::MAX >> (64 - 8 * n)
+}
+
+/// The value of the first `n` (0 to 7) bytes of `chunk`, all ASCII digits.
+#[inline(always)]
+fn digits_value(chunk: u64, n: usize) -> u64 {
+    // Move the n digits to the top bytes: the low bytes become leading zeros.
+    let mut v = ((chunk.wrapping_sub(0x3030_3030_3030_3030)) & 0x0f0f_0f0f_0f0f_0f0f)
+        .wrapping_shl(8 * (8 - n as u32));
+    v = v.wrapping_mul(2561) >> 8;
+    v = (v & 0x00ff_00ff_00ff_00ff).wrapping_mul(6_553_601) >> 16;
+    v = (v & 0x0000_ffff_0000_ffff).wrapping_mul(42_949_672_960_001) >> 32;
+    v * (n != 0) as u64
+}
 
 /// A byte that would continue a number's word: a name byte other than a sign or a point.
 #[inline(always)]
@@ -759,6 +859,18 @@ mod tests {
                 _ => panic!("{w}"),
             };
             assert_eq!(got.to_bits(), exact.to_bits(), "{w}");
+        }
+    }
+
+    #[test]
+    fn name_end_matches_the_byte_rule() {
+        for b in 0..=255u8 {
+            for at in 0..12 {
+                let mut buf = vec![b'A'; 12];
+                buf[at] = b;
+                let want = if is_name_byte(b) { 12 } else { at };
+                assert_eq!(name_end(&buf, 0), want, "byte {b:#x} at {at}");
+            }
         }
     }
 

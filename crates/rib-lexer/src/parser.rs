@@ -517,7 +517,7 @@ impl<R: Read> Parser<R> {
         } else {
             self.end_of(spec)?
         };
-        Request::from_parts(spec.id, self.args.drain(..), params).ok_or_else(|| Failure {
+        Request::from_vec(spec.id, &mut self.args, params).ok_or_else(|| Failure {
             span: Span::default(),
             message: format!("internal: {} arguments", spec.name),
         })
@@ -956,6 +956,15 @@ impl<R: Read> Parser<R> {
                 TokenKind::RBracket => {
                     let what = format!("unexpected ] in {}", name.to_string_lossy());
                     return Err(self.fail(None, what));
+                }
+                // One value at a time: numbers stay as written (no RiCPP loose-array reading here).
+                TokenKind::Int(v) => {
+                    self.bump();
+                    values.push(Value::Int(v));
+                }
+                TokenKind::Float(v) => {
+                    self.bump();
+                    values.push(Value::Float(v));
                 }
                 _ => values.push(self.value(None, &name)?),
             }
