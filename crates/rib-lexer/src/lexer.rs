@@ -28,6 +28,8 @@ pub enum LexError {
     InvalidNumber,
     /// An integer literal outside i32 (§1.3 "Overflow": never wrap).
     IntOverflow,
+    /// A real literal beyond the f32 range (RIB reals are 32-bit; ASCII RIB has no infinity).
+    RealOverflow,
     /// A string with no closing quote before the end of input.
     UnterminatedString,
     /// A control byte outside any token.
@@ -693,6 +695,7 @@ fn number_general(buf: &[u8], start: usize, eof: bool) -> Option<(TokenKind, usi
         }
     } else {
         match fast_float2::parse::<f32, _>(&buf[start..i]) {
+            Ok(v) if v.is_infinite() => return Some((TokenKind::Error(LexError::RealOverflow), i)),
             Ok(v) => v,
             Err(_) => return Some((TokenKind::Error(LexError::InvalidNumber), i)),
         }
@@ -882,6 +885,9 @@ mod tests {
         assert_eq!(one("-2147483648"), TokenKind::Int(i32::MIN));
         assert_eq!(one("2147483648"), TokenKind::Error(LexError::IntOverflow));
         assert_eq!(one("4294967295"), TokenKind::Error(LexError::IntOverflow));
+        assert_eq!(one("1e39"), TokenKind::Error(LexError::RealOverflow));
+        assert_eq!(one("-3.5e38"), TokenKind::Error(LexError::RealOverflow));
+        assert_eq!(one("1e-50"), TokenKind::Float(0.0));
         assert_eq!(
             one("99999999999999999999999"),
             TokenKind::Error(LexError::IntOverflow)

@@ -111,6 +111,10 @@ pub struct Parser<R> {
     pending: VecDeque<Item>,
     /// Warnings about the request being read.
     warnings: Vec<Failure>,
+    /// Tokens that stand after a complete request: reported after it.
+    trailing: Option<Failure>,
+    /// Whether the positional argument after the one being read is a numeric array.
+    next_is_array: bool,
     read_error: Option<io::Error>,
     last_end: u64,
     args: Vec<Arg>,
@@ -158,6 +162,8 @@ impl<R: Read> Parser<R> {
             peeked: false,
             pending: VecDeque::new(),
             warnings: Vec::new(),
+            trailing: None,
+            next_is_array: false,
             read_error: None,
             last_end: 0,
             args: Vec::new(),
@@ -361,11 +367,24 @@ impl<R: Read> Parser<R> {
             }
         };
         let item = match result {
-            Ok(value) => Ok(Spanned {
-                value,
-                span: self.span_from(start),
-            }),
+            Ok(value) => {
+                let item = Ok(Spanned {
+                    value,
+                    span: self.span_from(start),
+                });
+                if let Some(f) = self.trailing.take() {
+                    self.skip_to_name();
+                    self.pending.push_front(Err(ParseError {
+                        span: f.span,
+                        message: f.message,
+                        request: id,
+                        severity: Severity::Error,
+                    }));
+                }
+                item
+            }
             Err(f) => {
+                self.trailing = None;
                 self.skip_to_name();
                 Err(ParseError {
                     span: f.span,
@@ -429,6 +448,9 @@ impl<R: Read> Parser<R> {
         match e {
             LexError::InvalidNumber => format!("invalid number `{text}`"),
             LexError::IntOverflow => format!("integer `{text}` does not fit in 32 bits"),
+            LexError::RealOverflow => {
+                format!("real number `{text}` is too large for a 32-bit float")
+            }
             LexError::UnterminatedString => "unterminated string".into(),
             LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),
             LexError::BinaryToken(b) => {
@@ -508,6 +530,10 @@ impl<R: Read> Parser<R> {
                 i += n;
                 continue;
             }
+            self.next_is_array = matches!(
+                args.get(i + 1).map(|x| x.ty),
+                Some(ArgType::Ints | ArgType::Floats)
+            );
             let arg = self.arg(spec, a)?;
             self.args.push(arg);
             i += 1;
@@ -585,6 +611,20 @@ impl<R: Read> Parser<R> {
                     }
                     self.bump();
                 }
+                if self.next_is_array && !matches!(self.peek(), TokenKind::LBracket) {
+                    // Two loose arrays in a row (`ColorSamples 1 1 1 1 1 1`): where the first ends is anyone's
+                    // guess.
+                    let what = format!(
+                        "{} expects {} for {}, found loose numbers",
+                        spec.name,
+                        a.ty.describe(),
+                        a.name
+                    );
+                    return Err(Failure {
+                        span: self.span_from(first),
+                        message: what,
+                    });
+                }
                 if a.ty == ArgType::Ints && self.nums.real {
                     return Err(Failure {
                         span: self.span_from(first),
@@ -643,6 +683,7 @@ impl<R: Read> Parser<R> {
                 format!("{n} numbers")
             }
         };
+        self.peek();
         let first = self.span();
         let mut open = false;
         let mut brackets = 0;
@@ -670,17 +711,29 @@ impl<R: Read> Parser<R> {
                 TokenKind::Float(v) if run[k].ty != ArgType::Int => self.args.push(Arg::Float(v)),
                 TokenKind::Float(_) => return Err(self.expected(spec, &run[k])),
                 _ if n == 1 && !open => return Err(self.expected(spec, &run[k])),
-                _ => {
-                    let place = if open {
-                        "in brackets".to_string()
-                    } else {
-                        format!("before {}", self.describe())
-                    };
+                _ if brackets > 0 => {
+                    // Point at the numbers read, from the first bracket.
                     let what = format!(
-                        "{} expects {} ({}), found {k} {place}",
+                        "{} expects {} ({}), found {k} in brackets",
                         spec.name,
                         count(),
                         names()
+                    );
+                    if let TokenKind::Error(_) = self.cur.kind {
+                        return Err(self.fail(Some(spec), what));
+                    }
+                    return Err(Failure {
+                        span: self.span_from(first),
+                        message: what,
+                    });
+                }
+                _ => {
+                    let what = format!(
+                        "{} expects {} ({}), found {k} before {}",
+                        spec.name,
+                        count(),
+                        names(),
+                        self.describe()
                     );
                     return Err(self.fail(Some(spec), what));
                 }
@@ -846,12 +899,32 @@ impl<R: Read> Parser<R> {
                     list.push(Param { token, decl, value });
                 }
                 _ => {
+                    if list.is_empty()
+                        && matches!(
+                            self.cur.kind,
+                            TokenKind::Int(_) | TokenKind::Float(_) | TokenKind::LBracket
+                        )
+                    {
+                        if let Some(Arg::Handle(Handle::Str(h))) = self.args.last() {
+                            // `LightSource "ambientlight" "intensity" 0.5`: the handle is missing (§8 item 9);
+                            // taking the parameter name as the handle would mis-assign everything after it.
+                            let what = format!(
+                                "{} read \"{}\" as its handle, then found {} where a parameter name belongs: is \
+                                 the handle missing?",
+                                spec.name,
+                                h.to_string_lossy(),
+                                self.describe()
+                            );
+                            return Err(self.fail(Some(spec), what));
+                        }
+                    }
                     let what = format!(
                         "{} expects a parameter name (a string) or the next request, found {}",
                         spec.name,
                         self.describe()
                     );
-                    return Err(self.fail(Some(spec), what));
+                    self.trailing = Some(self.fail(Some(spec), what));
+                    break;
                 }
             }
         }
@@ -941,7 +1014,10 @@ impl<R: Read> Parser<R> {
                     self.describe(),
                     spec.name
                 );
-                Err(self.fail(Some(spec), what))
+                // The request is complete (§1.8: it ends at its last argument): keep it, and report and skip
+                // what follows as its own error.
+                self.trailing = Some(self.fail(Some(spec), what));
+                Ok(ParamList::new())
             }
         }
     }
