@@ -1,0 +1,112 @@
+//! The `rib` binary as a user runs it: exit status, standard output and standard error.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn rib(args: &[&str], stdin: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rib"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+#[test]
+fn json_reads_standard_input_and_exits_0_when_clean() {
+    let out = rib(&["json", "-"], b"WorldBegin\nSphere 1 -1 1 360\n");
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        text(&out.stdout),
+        concat!(
+            r#"{"request":"WorldBegin","args":{},"span":{"offset":0,"length":10,"line":1,"column":1}}"#,
+            "\n",
+            r#"{"request":"Sphere","args":{"radius":1.0,"zmin":-1.0,"zmax":1.0,"thetamax":360.0},"params":[],"span":{"offset":11,"length":17,"line":2,"column":1}}"#,
+            "\n"
+        )
+    );
+    assert_eq!(text(&out.stderr), "");
+}
+
+#[test]
+fn errors_exit_1_and_name_file_line_and_column() {
+    let out = rib(&["json", "-"], b"Sphere 1 2 3\nDisk 0 1 360\n");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "<stdin>:2:1: error: Sphere expects 4 numbers (radius zmin zmax thetamax), found 3 before Disk\n"
+    );
+    // The request after the error is still there.
+    assert!(text(&out.stdout).starts_with(r#"{"request":"Disk""#));
+}
+
+#[test]
+fn warnings_alone_exit_0() {
+    let out = rib(&["json", "-"], b"Translate [0 0 5]\n");
+    assert_eq!(out.status.code(), Some(0));
+    assert!(text(&out.stderr)
+        .starts_with("<stdin>:1:11: warning: brackets around dx dy dz of Translate"));
+}
+
+#[test]
+fn missing_file_exits_2_with_its_name() {
+    let out = rib(&["stats", "/nonexistent/x.rib"], b"");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).starts_with("rib: /nonexistent/x.rib: "),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(rib(&["json"], b"").status.code(), Some(2));
+    assert_eq!(rib(&["frobnicate"], b"").status.code(), Some(2));
+}
+
+#[test]
+fn stats_json_counts_what_it_read() {
+    let input = b"FrameBegin 1\nWorldBegin\nSphere 1 -1 1 360 \"Cs\" [1 0 0]\nPolygon \"P\" [0 0 0 1 0 0 1 1 0]\nWorldEnd\nFrameEnd\nFoo 1\n";
+    let out = rib(&["stats", "--json", "-"], input);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = &v[0];
+    assert_eq!(f["file"], "<stdin>");
+    assert_eq!(f["bytes"], input.len());
+    assert_eq!(f["requests"], 7);
+    assert_eq!(f["frames"], 1);
+    assert_eq!(f["primitives"], 2);
+    // 1 (frame) + 4 + 3 (Cs) + 9 (P) + 1 (Foo's argument).
+    assert_eq!(f["values"], 18);
+    assert_eq!(f["by_request"]["Foo (unknown)"], 1);
+    assert_eq!(f["by_request"]["Sphere"], 1);
+}
+
+#[test]
+fn stats_of_several_files_keeps_going_after_a_missing_one() {
+    let dir = std::env::temp_dir().join(format!("rib-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("good.rib");
+    std::fs::write(&good, "WorldBegin\nWorldEnd\n").unwrap();
+    let out = rib(
+        &[
+            "stats",
+            "--json",
+            "/nonexistent.rib",
+            good.to_str().unwrap(),
+        ],
+        b"",
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["requests"], 2);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
