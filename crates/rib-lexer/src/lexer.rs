@@ -55,6 +55,8 @@ pub struct Numbers {
     pub floats: Vec<f32>,
     /// Whether a real has been seen (the values are in `floats`).
     pub real: bool,
+    /// Whether [`Lexer::number_run`] stopped by taking the closing `]`.
+    pub closed: bool,
 }
 
 impl Numbers {
@@ -62,6 +64,7 @@ impl Numbers {
         self.ints.clear();
         self.floats.clear();
         self.real = false;
+        self.closed = false;
     }
     pub fn push_int(&mut self, v: i32) {
         if self.real {
@@ -81,6 +84,16 @@ impl Numbers {
     pub fn is_empty(&self) -> bool {
         self.ints.is_empty() && self.floats.is_empty()
     }
+}
+
+/// What [`Lexer::next_into`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Step {
+    /// The token is written.
+    Token,
+    /// The window ends inside a token: refill and ask again from here (whitespace before it is consumed).
+    NeedMore(usize),
+    Eof,
 }
 
 /// Result of asking for the next token.
@@ -172,16 +185,35 @@ impl Lexer {
 
     /// Scans the next token of `buf[pos..]`. `base` is the absolute offset of `buf[0]`; `eof` says that no
     /// bytes follow the window.
+    pub fn next(&mut self, buf: &[u8], base: u64, pos: usize, eof: bool) -> Lexed {
+        let mut tok = Token {
+            kind: TokenKind::Eof,
+            start: 0,
+            end: 0,
+            line: 0,
+            col: 0,
+        };
+        match self.next_into(buf, base, pos, eof, &mut tok) {
+            Step::Token => Lexed::Token(tok),
+            Step::NeedMore(resume) => Lexed::NeedMore { resume },
+            Step::Eof => Lexed::Eof,
+        }
+    }
+
+    /// [`Lexer::next`], writing the token into `out` (the parser's current token) instead of returning it.
     #[inline(always)]
-    pub fn next(&mut self, buf: &[u8], base: u64, mut pos: usize, eof: bool) -> Lexed {
+    pub fn next_into(
+        &mut self,
+        buf: &[u8],
+        base: u64,
+        mut pos: usize,
+        eof: bool,
+        out: &mut Token,
+    ) -> Step {
         // Whitespace, counting lines: LF, CRLF and a lone CR each end a line.
         loop {
             let Some(&b) = buf.get(pos) else {
-                return if eof {
-                    Lexed::Eof
-                } else {
-                    Lexed::NeedMore { resume: pos }
-                };
+                return if eof { Step::Eof } else { Step::NeedMore(pos) };
             };
             match b {
                 // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED;
@@ -195,7 +227,7 @@ impl Lexer {
                 b'\r' => {
                     match buf.get(pos + 1) {
                         Some(b'\n') => {}
-                        None if !eof => return Lexed::NeedMore { resume: pos },
+                        None if !eof => return Step::NeedMore(pos),
                         _ => {
                             self.line += 1;
                             self.line_start = base + pos as u64 + 1;
@@ -226,9 +258,9 @@ impl Lexer {
             _ => Some((TokenKind::Error(LexError::UnexpectedByte(b)), pos + 1)),
         };
         let Some((kind, end)) = kind_end else {
-            return Lexed::NeedMore { resume: start };
+            return Step::NeedMore(start);
         };
-        let tok = Token {
+        *out = Token {
             kind,
             start,
             end,
@@ -239,7 +271,7 @@ impl Lexer {
             // Line breaks inside the string, counted once the string is complete.
             self.count_lines(&buf[start..end], base + start as u64);
         }
-        Lexed::Token(tok)
+        Step::Token
     }
 
     /// The hot loop of numeric arrays: scans whitespace and numbers from `pos`, appending integers to `ints`
@@ -254,7 +286,12 @@ impl Lexer {
         eof: bool,
         out: &mut Numbers,
     ) -> (usize, Option<usize>) {
-        let Numbers { ints, floats, real } = out;
+        let Numbers {
+            ints,
+            floats,
+            real,
+            closed,
+        } = out;
         let mut last = None;
         loop {
             // The common case, with no bounds checks: `-1.23456 ` with 32 bytes of window to spare. The
@@ -300,10 +337,8 @@ impl Lexer {
                 }
                 mant = mant * POW10_U64[frac] + digits_value(chunk, frac);
                 k = f0 + frac;
-                if frac > 8
-                    || int_digits + frac == 0
-                    || int_digits + frac > 15
-                    || !matches!(w[k], b' ' | b']' | b'\n')
+                // 1 to 15 digits in all (one compare), then a space, `]` or LF.
+                if (int_digits + frac).wrapping_sub(1) > 14 || !matches!(w[k], b' ' | b']' | b'\n')
                 {
                     break;
                 }
@@ -367,6 +402,11 @@ impl Lexer {
                     }
                     _ => return (pos, last),
                 },
+                b']' => {
+                    // The closing bracket: taken here, which saves a token round trip per array.
+                    *closed = true;
+                    return (pos + 1, last);
+                }
                 _ => return (pos, last),
             }
         }
@@ -810,6 +850,9 @@ mod tests {
         loop {
             let (p, _) = lx.number_run(buf, 0, pos, true, &mut nums);
             pos = p;
+            if nums.closed {
+                break;
+            }
             match lx.next(buf, 0, pos, true) {
                 Lexed::Token(Token {
                     kind: TokenKind::Float(v),

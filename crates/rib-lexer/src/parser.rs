@@ -2,7 +2,7 @@
 //! holds one window of input (grown only to fit the longest token) and the request being built, never the
 //! stream. After an error it resynchronizes at the next request name (RIB-FACTS §1.6, Aqsis' model).
 
-use crate::lexer::{LexError, Lexed, Lexer, Numbers, TokenKind};
+use crate::lexer::{LexError, Lexer, Numbers, Step, Token, TokenKind};
 use rib_ast::{
     lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, Handle, Param,
     ParamList, RString, Request, RequestId, RequestSpec, Span, Spanned, UnknownRequest, Value,
@@ -53,14 +53,7 @@ impl std::error::Error for ParseError {}
 pub type Item = Result<Spanned<Request>, ParseError>;
 
 /// The current token. Its window range is valid until the next token is lexed.
-#[derive(Clone, Copy, Debug)]
-struct Tok {
-    kind: TokenKind,
-    start: usize,
-    end: usize,
-    line: u32,
-    col: u32,
-}
+type Tok = Token;
 
 /// What went wrong inside a request, before resynchronizing.
 struct Failure {
@@ -215,22 +208,18 @@ impl<R: Read> Parser<R> {
     /// Lexes the next token, comments included, into `cur`.
     fn lex_raw(&mut self) {
         loop {
-            match self
-                .lex
-                .next(&self.buf[..self.filled], self.base, self.pos, self.eof)
-            {
-                Lexed::Token(t) => {
-                    self.pos = t.end;
-                    self.cur = Tok {
-                        kind: t.kind,
-                        start: t.start,
-                        end: t.end,
-                        line: t.line,
-                        col: t.col,
-                    };
+            match self.lex.next_into(
+                &self.buf[..self.filled],
+                self.base,
+                self.pos,
+                self.eof,
+                &mut self.cur,
+            ) {
+                Step::Token => {
+                    self.pos = self.cur.end;
                     return;
                 }
-                Lexed::Eof => {
+                Step::Eof => {
                     let (line, col) = self.lex.position(self.base + self.filled as u64);
                     self.cur = Tok {
                         kind: TokenKind::Eof,
@@ -250,7 +239,7 @@ impl<R: Read> Parser<R> {
                     }
                     return;
                 }
-                Lexed::NeedMore { resume } => self.fill(resume),
+                Step::NeedMore(resume) => self.fill(resume),
             }
         }
     }
@@ -835,6 +824,10 @@ impl<R: Read> Parser<R> {
                 self.pos = pos;
                 if let Some(end) = last {
                     self.last_end = self.base + end as u64;
+                }
+                if self.nums.closed {
+                    self.last_end = self.base + pos as u64;
+                    break;
                 }
             }
             match self.peek() {
