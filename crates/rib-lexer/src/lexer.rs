@@ -299,6 +299,10 @@ impl Lexer {
             let mut fl = std::mem::take(floats);
             let mut is_real = *real;
             let mut last_here = last;
+            // The guess as a local, with its masks, so that they stay in registers.
+            let mut guess = self.frac_guess;
+            let mut guess_mask = low_bytes(guess + 1);
+            let mut guess_bits = 0x80u64 << (8 * guess);
             while let Some(w) = buf.get(pos..pos + 32) {
                 let mut j = 0;
                 while j < 8 && w[j] == b' ' {
@@ -324,12 +328,13 @@ impl Lexer {
                 // data.
                 let chunk = u64::from_le_bytes(w[f0..f0 + 8].try_into().unwrap());
                 let non = non_digits(chunk);
-                let guess = self.frac_guess;
-                let frac = if (non & low_bytes(guess + 1)) == 0x80 << (8 * guess) {
+                let frac = if (non & guess_mask) == guess_bits {
                     guess
                 } else {
                     let n = (non.trailing_zeros() / 8) as usize;
-                    self.frac_guess = n.min(7);
+                    guess = n.min(7);
+                    guess_mask = low_bytes(guess + 1);
+                    guess_bits = 0x80 << (8 * guess);
                     n
                 };
                 if frac >= 8 {
@@ -359,6 +364,7 @@ impl Lexer {
             *floats = fl;
             *real = is_real;
             last = last_here;
+            self.frac_guess = guess;
             let Some(&b) = buf.get(pos) else {
                 return (pos, last);
             };
