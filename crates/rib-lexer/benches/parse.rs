@@ -54,11 +54,10 @@ fn parse(b: Bencher) {
     });
 }
 
-/// Numbers alone: 4M reals spelled like gen_big.py's (`%.5f`), through the lexer's array loop.
-#[divan::bench(sample_count = 10)]
-fn number_run(b: Bencher) {
+/// 4M reals spelled like gen_big.py's (`%.5f`), space-separated, then `]`.
+fn numbers() -> &'static [u8] {
     static NUMS: OnceLock<Vec<u8>> = OnceLock::new();
-    let data = NUMS.get_or_init(|| {
+    NUMS.get_or_init(|| {
         let mut s = String::new();
         let mut x = 12345u64;
         for _ in 0..4_000_000 {
@@ -70,12 +69,38 @@ fn number_run(b: Bencher) {
         }
         s.push(']');
         s.into_bytes()
-    });
+    })
+}
+
+/// Numbers alone, through the lexer's hand-written array loop.
+#[divan::bench(sample_count = 10)]
+fn number_run(b: Bencher) {
+    let data = numbers();
     b.counter(BytesCount::of_slice(data)).bench(|| {
         let mut lx = rib_lexer::lexer::Lexer::new();
         let mut nums = rib_lexer::lexer::Numbers::default();
         nums.floats.reserve(4_000_000);
         lx.number_run(divan::black_box(data), 0, 0, true, &mut nums);
         nums.floats.len()
+    });
+}
+
+/// The same numbers through nom (`float` after `multispace0`): the alternative to the hand-written loop.
+#[divan::bench(sample_count = 10)]
+fn number_run_nom(b: Bencher) {
+    use nom::character::complete::multispace0;
+    use nom::number::complete::float;
+    use nom::sequence::preceded;
+    use nom::Parser as _;
+    let data = numbers();
+    b.counter(BytesCount::of_slice(data)).bench(|| {
+        let mut out: Vec<f32> = Vec::with_capacity(4_000_000);
+        let mut rest = divan::black_box(data);
+        let mut p = preceded(multispace0::<&[u8], nom::error::Error<&[u8]>>, float);
+        while let Ok((r, v)) = p.parse(rest) {
+            out.push(v);
+            rest = r;
+        }
+        out.len()
     });
 }
