@@ -337,16 +337,16 @@ impl Lexer {
                     guess_bits = 0x80 << (8 * guess);
                     n
                 };
-                if frac >= 8 {
-                    break;
-                }
-                mant = mant * POW10_U64[frac] + digits_value(chunk, frac);
                 k = f0 + frac;
-                // 1 to 15 digits in all (one compare), then a space, `]` or LF.
-                if (int_digits + frac).wrapping_sub(1) > 14 || !matches!(w[k], b' ' | b']' | b'\n')
+                // At most 7 fraction digits, 1 to 15 digits in all (so that `mant` stays exact in f64), then a
+                // space, `]` or LF.
+                if frac >= 8
+                    || (int_digits + frac).wrapping_sub(1) > 14
+                    || !matches!(w[k], b' ' | b']' | b'\n')
                 {
                     break;
                 }
+                mant = mant * POW10_U64[frac] + digits_value(chunk, frac);
                 // mant < 2^50: the signed conversion is exact and one instruction.
                 let x = mant as i64 as f64 * INV10[frac];
                 if (x.to_bits() & 0x1fff_ffff).wrapping_sub(0x1000_0000 - 8) <= 16 {
@@ -924,6 +924,17 @@ mod tests {
                 assert_eq!(name_end(&buf, 0), want, "byte {b:#x} at {at}");
             }
         }
+    }
+
+    #[test]
+    fn long_numbers_in_arrays_take_the_general_path() {
+        // Found by the fuzzer: 17 integer digits and 7 fraction digits overflowed the fast path's mantissa.
+        let mut lx = Lexer::new();
+        let mut nums = Numbers::default();
+        let buf = b"11234567890123456.7890120 -5 ]";
+        let (pos, _) = lx.number_run(buf, 0, 0, true, &mut nums);
+        assert_eq!(pos, buf.len());
+        assert_eq!(nums.floats, vec![11234567890123456.7890120f32, -5.0]);
     }
 
     #[test]
