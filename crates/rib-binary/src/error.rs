@@ -4,7 +4,7 @@ use crate::defs::Define;
 use std::fmt;
 
 /// What went wrong with a binary token or a reference to a definition (RIB-FACTS §2.2, §1.9).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BinError {
     /// [`crate::decode`] was called on a byte below 0200 (an ASCII byte, not a binary token).
     NotBinary(u8),

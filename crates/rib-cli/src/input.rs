@@ -1,7 +1,8 @@
-//! Opening inputs: files or standard input (`-`), as a byte stream for the parser.
+//! Opening inputs: files or standard input (`-`), gzip inflated by its magic bytes (rib_lexer::Source).
 
-use std::fs::File;
+use rib_lexer::Source;
 use std::io::{self, Read};
+use std::path::Path;
 
 /// A named input.
 pub struct Input {
@@ -11,32 +12,29 @@ pub struct Input {
 
 impl Input {
     /// An input over bytes in memory (tests, archives).
-    pub fn from_bytes(name: &str, bytes: Vec<u8>) -> Self {
-        Input {
+    pub fn from_bytes(name: &str, bytes: Vec<u8>) -> io::Result<Self> {
+        Ok(Input {
             name: name.to_string(),
-            reader: Box::new(io::Cursor::new(bytes)),
-        }
+            reader: Box::new(Source::new(io::Cursor::new(bytes))?),
+        })
     }
 }
 
 /// Opens a file, or standard input for `-`. The error names the path.
 pub fn open(path: &str) -> io::Result<Input> {
     let with_path = |e: io::Error| io::Error::new(e.kind(), format!("{path}: {e}"));
-    if path == "-" {
-        return Ok(Input {
-            name: "<stdin>".into(),
-            reader: Box::new(io::stdin()),
-        });
-    }
-    let f = File::open(path).map_err(with_path)?;
-    if f.metadata().map_err(with_path)?.is_dir() {
-        return Err(with_path(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "is a directory",
-        )));
-    }
+    let source = if path == "-" {
+        Source::new(io::stdin())
+    } else {
+        Source::open(Path::new(path))
+    };
+    let name = if path == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.to_string()
+    };
     Ok(Input {
-        name: path.to_string(),
-        reader: Box::new(f),
+        name,
+        reader: Box::new(source.map_err(with_path)?),
     })
 }

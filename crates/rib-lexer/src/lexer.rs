@@ -1,6 +1,11 @@
 //! The ASCII token scanner (RIB-FACTS §1). It works on a byte window and never allocates per token: names are
 //! ranges of the window, numbers are values, and a string's decoded bytes land in one reused buffer.
 //! It never prints and never builds messages; the parser turns its facts into diagnostics.
+//! A byte >= 0200 at a token boundary is a binary token (§2.1): rib-binary decodes it, and the lexer
+//! resolves it against the stream's definitions, so ASCII and binary mix token by token.
+
+use rib_ast::RequestId;
+use rib_binary::{BinError, BinToken, Decoded, Define, Definitions, RequestName};
 
 /// What a token is. Text of names and comments is the window range `start..end` (comments without `#`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,13 +21,36 @@ pub enum TokenKind {
     Comment,
     /// `##text` (§1.2).
     Structure,
+    /// A binary request reference (0246) to a request of the table.
+    Request(RequestId),
+    /// A binary request reference to a name the table does not know; the name is in [`Lexer::string`].
+    EncodedName,
+    /// A binary float array (0310-0313), a whole bracketed array; its values are in [`Lexer::floats`].
+    FloatArray,
+    /// The 0377 byte: the end of a RunProgram stream (RIB-FACTS §8 item 19).
+    EndOfStream,
     Error(LexError),
     /// The end of input (never in a [`Token`] from [`Lexer::next`]; the parser's marker).
     Eof,
 }
 
+impl TokenKind {
+    /// A token that starts a request or ends the stream: where the previous request ends.
+    #[inline]
+    pub fn ends_request(self) -> bool {
+        matches!(
+            self,
+            TokenKind::Name
+                | TokenKind::Request(_)
+                | TokenKind::EncodedName
+                | TokenKind::Eof
+                | TokenKind::EndOfStream
+        )
+    }
+}
+
 /// Facts about malformed input, as tokens (rustc_lexer style).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LexError {
     /// `.`, `-`, `1e`, `01a3` (§1.3 "invalid").
     InvalidNumber,
@@ -34,8 +62,8 @@ pub enum LexError {
     UnterminatedString,
     /// A control byte outside any token.
     UnexpectedByte(u8),
-    /// A byte >= 0x80 at a token boundary: a binary token (§2.1), which this lexer does not decode.
-    BinaryToken(u8),
+    /// A malformed binary token or a reference to an undefined code (§2.2).
+    Binary(BinError),
 }
 
 /// A token: its kind, its range in the current window, and where it starts (1-based line and byte column).
@@ -86,6 +114,14 @@ impl Numbers {
     }
 }
 
+/// What a binary token came to.
+enum Binary {
+    Token(TokenKind, usize),
+    /// A definition, applied: lexing goes on at this position.
+    Defined(usize),
+    NeedMore,
+}
+
 /// What [`Lexer::next_into`] did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Step {
@@ -112,6 +148,10 @@ pub enum Lexed {
 pub struct Lexer {
     /// Decoded bytes of the last string token.
     pub string: Vec<u8>,
+    /// Values of the last binary float array.
+    pub floats: Vec<f32>,
+    /// The stream's binary request and string definitions (§2.2 0314-0320).
+    pub defs: Definitions,
     line: u32,
     /// Absolute offset of the first byte of the current line.
     line_start: u64,
@@ -125,6 +165,8 @@ impl Default for Lexer {
     fn default() -> Self {
         Lexer {
             string: Vec::new(),
+            floats: Vec::new(),
+            defs: Definitions::new(),
             line: 1,
             line_start: 0,
             frac_guess: 5,
@@ -210,68 +252,89 @@ impl Lexer {
         eof: bool,
         out: &mut Token,
     ) -> Step {
-        // Whitespace, counting lines: LF, CRLF and a lone CR each end a line.
-        loop {
-            let Some(&b) = buf.get(pos) else {
-                return if eof { Step::Eof } else { Step::NeedMore(pos) };
-            };
-            match b {
-                // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED;
-                // we chose lenience).
-                b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
-                b'\n' => {
-                    pos += 1;
-                    self.line += 1;
-                    self.line_start = base + pos as u64;
-                }
-                b'\r' => {
-                    match buf.get(pos + 1) {
-                        Some(b'\n') => {}
-                        None if !eof => return Step::NeedMore(pos),
-                        _ => {
-                            self.line += 1;
-                            self.line_start = base + pos as u64 + 1;
-                        }
+        'token: loop {
+            // Whitespace, counting lines: LF, CRLF and a lone CR each end a line.
+            loop {
+                let Some(&b) = buf.get(pos) else {
+                    return if eof { Step::Eof } else { Step::NeedMore(pos) };
+                };
+                match b {
+                    // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED;
+                    // we chose lenience).
+                    b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
+                    b'\n' => {
+                        pos += 1;
+                        self.line += 1;
+                        self.line_start = base + pos as u64;
                     }
-                    pos += 1;
-                }
-                _ => break,
-            }
-        }
-        let start = pos;
-        let b = buf[pos];
-        let kind_end = match b {
-            b'[' => Some((TokenKind::LBracket, pos + 1)),
-            b']' => Some((TokenKind::RBracket, pos + 1)),
-            b'"' => self.string(buf, pos, eof),
-            b'#' => comment(buf, pos, eof),
-            b'0'..=b'9' | b'+' | b'-' | b'.' => number(buf, pos, eof),
-            0x80..=0xff => Some((TokenKind::Error(LexError::BinaryToken(b)), pos + 1)),
-            _ if is_name_byte(b) => {
-                let e = name_end(buf, pos + 1);
-                if e == buf.len() && !eof {
-                    None
-                } else {
-                    Some((TokenKind::Name, e))
+                    b'\r' => {
+                        match buf.get(pos + 1) {
+                            Some(b'\n') => {}
+                            None if !eof => return Step::NeedMore(pos),
+                            _ => {
+                                self.line += 1;
+                                self.line_start = base + pos as u64 + 1;
+                            }
+                        }
+                        pos += 1;
+                    }
+                    _ => break,
                 }
             }
-            _ => Some((TokenKind::Error(LexError::UnexpectedByte(b)), pos + 1)),
-        };
-        let Some((kind, end)) = kind_end else {
-            return Step::NeedMore(start);
-        };
-        *out = Token {
-            kind,
-            start,
-            end,
-            line: self.line,
-            col: (base + start as u64 - self.line_start + 1) as u32,
-        };
-        if kind == TokenKind::Str && self.string_breaks {
-            // Line breaks inside the string, counted once the string is complete.
-            self.count_lines(&buf[start..end], base + start as u64);
+            let start = pos;
+            let b = buf[pos];
+            let kind_end = match b {
+                b'[' => Some((TokenKind::LBracket, pos + 1)),
+                b']' => Some((TokenKind::RBracket, pos + 1)),
+                b'"' => self.string(buf, pos, eof),
+                b'#' => comment(buf, pos, eof),
+                b'0'..=b'9' | b'+' | b'-' | b'.' => number(buf, pos, eof),
+                0x80..=0xff => match self.binary(buf, pos, eof) {
+                    Binary::Token(kind, end) => Some((kind, end)),
+                    Binary::Defined(end) => {
+                        // A definition emits no token (§2.2): go on after it.
+                        pos = end;
+                        continue 'token;
+                    }
+                    Binary::NeedMore => None,
+                },
+                _ if is_name_byte(b) => {
+                    let e = name_end(buf, pos + 1);
+                    if e == buf.len() && !eof {
+                        None
+                    } else {
+                        Some((TokenKind::Name, e))
+                    }
+                }
+                _ => Some((TokenKind::Error(LexError::UnexpectedByte(b)), pos + 1)),
+            };
+            let Some((kind, end)) = kind_end else {
+                return Step::NeedMore(start);
+            };
+            if b >= 0x80 {
+                // Binary tokens are not on a line: their place is their byte offset.
+                *out = Token {
+                    kind,
+                    start,
+                    end,
+                    line: 0,
+                    col: 0,
+                };
+                return Step::Token;
+            }
+            *out = Token {
+                kind,
+                start,
+                end,
+                line: self.line,
+                col: (base + start as u64 - self.line_start + 1) as u32,
+            };
+            if kind == TokenKind::Str && self.string_breaks {
+                // Line breaks inside the string, counted once the string is complete.
+                self.count_lines(&buf[start..end], base + start as u64);
+            }
+            return Step::Token;
         }
-        Step::Token
     }
 
     /// The hot loop of numeric arrays: scans whitespace and numbers from `pos`, appending integers to `ints`
@@ -415,6 +478,104 @@ impl Lexer {
                 }
                 _ => return (pos, last),
             }
+        }
+    }
+
+    /// A binary token at `buf[pos]` (a byte >= 0200), resolved against the stream's definitions.
+    fn binary(&mut self, buf: &[u8], pos: usize, eof: bool) -> Binary {
+        let (token, end) = match rib_binary::decode(buf, pos, eof) {
+            Decoded::NeedMore => return Binary::NeedMore,
+            Decoded::Error { error, end } => {
+                return Binary::Token(TokenKind::Error(LexError::Binary(error)), end)
+            }
+            Decoded::Token { token, end } => (token, end),
+        };
+        let kind = match token {
+            BinToken::Int(v) => TokenKind::Int(v),
+            BinToken::Float(v) => TokenKind::Float(v),
+            BinToken::Str(s) => {
+                self.string.clear();
+                self.string.extend_from_slice(s);
+                TokenKind::Str
+            }
+            BinToken::StrRef(n) => match self.defs.string(n) {
+                Ok(s) => {
+                    self.string.clear();
+                    self.string.extend_from_slice(s);
+                    TokenKind::Str
+                }
+                Err(e) => TokenKind::Error(LexError::Binary(e)),
+            },
+            BinToken::FloatArray { payload, .. } => {
+                self.floats.clear();
+                rib_binary::decode_floats_into(payload, &mut self.floats);
+                TokenKind::FloatArray
+            }
+            BinToken::RequestRef(code) => match self.defs.request(code) {
+                Ok(RequestName::Known(id)) => TokenKind::Request(*id),
+                Ok(RequestName::Unknown(name)) => {
+                    self.string.clear();
+                    self.string.extend_from_slice(name);
+                    TokenKind::EncodedName
+                }
+                Err(e) => TokenKind::Error(LexError::Binary(e)),
+            },
+            BinToken::EndOfStream => TokenKind::EndOfStream,
+            BinToken::DefineRequest(_) | BinToken::DefineString(_) => {
+                let define = token.as_define().expect("a definition");
+                return self.definition(buf, define, end, eof);
+            }
+        };
+        Binary::Token(kind, end)
+    }
+
+    /// The string that completes a definition (0314-0316): the next token, binary or ASCII, must be one
+    /// (§2.2; a define followed by anything else is a protocolbotch, §1.9).
+    fn definition(&mut self, buf: &[u8], define: Define, mut at: usize, eof: bool) -> Binary {
+        while at < buf.len() && matches!(buf[at], b' ' | b'\t' | b'\n' | b'\r') {
+            at += 1;
+        }
+        let end = match buf.get(at) {
+            None if !eof => return Binary::NeedMore,
+            Some(&b) if b >= 0x80 => match rib_binary::decode(buf, at, eof) {
+                Decoded::NeedMore => return Binary::NeedMore,
+                Decoded::Token {
+                    token: BinToken::Str(s),
+                    end,
+                } => {
+                    self.string.clear();
+                    self.string.extend_from_slice(s);
+                    end
+                }
+                Decoded::Token { token, .. } => {
+                    let error = BinError::DefineWithoutString {
+                        define,
+                        found: token.describe(),
+                    };
+                    return Binary::Token(TokenKind::Error(LexError::Binary(error)), at);
+                }
+                Decoded::Error { error, end } => {
+                    return Binary::Token(TokenKind::Error(LexError::Binary(error)), end)
+                }
+            },
+            Some(b'"') => match self.string(buf, at, eof) {
+                None => return Binary::NeedMore,
+                Some((TokenKind::Str, end)) => end,
+                Some((kind, end)) => return Binary::Token(kind, end),
+            },
+            _ => {
+                let found = if at < buf.len() {
+                    "an ASCII token"
+                } else {
+                    "the end of input"
+                };
+                let error = BinError::DefineWithoutString { define, found };
+                return Binary::Token(TokenKind::Error(LexError::Binary(error)), at);
+            }
+        };
+        match self.defs.complete(define, &self.string) {
+            Ok(()) => Binary::Defined(end),
+            Err(e) => Binary::Token(TokenKind::Error(LexError::Binary(e)), end),
         }
     }
 

@@ -6,5 +6,7 @@
 
 pub mod lexer;
 pub mod parser;
+pub mod source;
 
 pub use parser::{parse_bytes, Item, ParseError, Parser, Severity};
+pub use source::Source;

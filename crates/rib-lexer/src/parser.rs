@@ -108,6 +108,8 @@ pub struct Parser<R> {
     trailing: Option<Failure>,
     /// Whether the positional argument after the one being read is a numeric array.
     next_is_array: bool,
+    /// Whether a 0377 byte ended the stream.
+    ended: bool,
     read_error: Option<io::Error>,
     last_end: u64,
     args: Vec<Arg>,
@@ -157,6 +159,7 @@ impl<R: Read> Parser<R> {
             warnings: Vec::new(),
             trailing: None,
             next_is_array: false,
+            ended: false,
             read_error: None,
             last_end: 0,
             args: Vec::new(),
@@ -318,17 +321,42 @@ impl<R: Read> Parser<R> {
         }
     }
 
+    /// The 0377 byte ends the stream, as in Aqsis and Pixie (RIB-FACTS §8 item 19); what follows it is not
+    /// read, and a warning says so.
+    fn end_of_stream(&mut self) -> Option<Item> {
+        let span = self.span();
+        self.ended = true;
+        self.peeked = false;
+        if self.pos == self.filled && !self.eof {
+            self.fill(self.pos);
+        }
+        if self.pos < self.filled {
+            return Some(Err(ParseError {
+                span,
+                message: "the stream ends at this 0377 byte (RunProgram's end marker); what follows is not read"
+                    .into(),
+                request: None,
+                severity: Severity::Warning,
+            }));
+        }
+        None
+    }
+
     fn next_item(&mut self) -> Option<Item> {
         if let Some(p) = self.pending.pop_front() {
             return Some(p);
         }
+        if self.ended {
+            return None;
+        }
         match self.peek_raw() {
             TokenKind::Eof => return self.pending.pop_front(),
+            TokenKind::EndOfStream => return self.end_of_stream(),
             TokenKind::Comment | TokenKind::Structure => {
                 self.peeked = false;
                 return Some(Ok(self.record()));
             }
-            TokenKind::Name => {}
+            TokenKind::Name | TokenKind::Request(_) | TokenKind::EncodedName => {}
             k => {
                 let message = match k {
                     TokenKind::Error(e) => self.lex_message(e),
@@ -347,11 +375,18 @@ impl<R: Read> Parser<R> {
         }
         let start = self.span();
         self.bump();
-        let id = lookup(self.text());
+        let id = match self.cur.kind {
+            TokenKind::Request(id) => Some(id),
+            TokenKind::EncodedName => None,
+            _ => lookup(self.text()),
+        };
         let result = match id {
             Some(id) => self.parse_known(id.spec()),
             None => {
-                let name = RString::from(self.text());
+                let name = match self.cur.kind {
+                    TokenKind::EncodedName => RString::new(&self.lex.string),
+                    _ => RString::from(self.text()),
+                };
                 self.parse_unknown(name)
             }
         };
@@ -404,7 +439,7 @@ impl<R: Read> Parser<R> {
     fn skip_to_name(&mut self) {
         loop {
             match self.peek() {
-                TokenKind::Name | TokenKind::Eof => return,
+                k if k.ends_request() => return,
                 _ => self.bump(),
             }
         }
@@ -413,6 +448,19 @@ impl<R: Read> Parser<R> {
     /// The current token as a message shows it.
     fn describe(&self) -> String {
         match self.cur.kind {
+            TokenKind::Request(id) => id.name().to_string(),
+            TokenKind::EncodedName => String::from_utf8_lossy(&self.lex.string).into_owned(),
+            TokenKind::FloatArray => format!("a float array of {}", self.lex.floats.len()),
+            TokenKind::EndOfStream => "the end-of-stream byte 0377".into(),
+            TokenKind::Int(_) | TokenKind::Float(_)
+                if self.buf.get(self.cur.start).is_some_and(|&b| b >= 0x80) =>
+            {
+                match self.cur.kind {
+                    TokenKind::Int(v) => v.to_string(),
+                    TokenKind::Float(v) => format!("{v:?}"),
+                    _ => unreachable!(),
+                }
+            }
             TokenKind::Name | TokenKind::Int(_) | TokenKind::Float(_) => {
                 String::from_utf8_lossy(self.text()).into_owned()
             }
@@ -442,9 +490,7 @@ impl<R: Read> Parser<R> {
             }
             LexError::UnterminatedString => "unterminated string".into(),
             LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),
-            LexError::BinaryToken(b) => {
-                format!("binary RIB token (byte 0{b:o}) is not supported here")
-            }
+            LexError::Binary(e) => format!("{e} ({})", e.rispec_name()),
         }
     }
 
@@ -492,7 +538,9 @@ impl<R: Read> Parser<R> {
                 ArgType::Float | ArgType::GroupFloat | ArgType::LooseFloats
             ),
             TokenKind::Str => matches!(ty, ArgType::Str | ArgType::Handle | ArgType::Basis),
-            TokenKind::LBracket => !matches!(ty, ArgType::Str | ArgType::Handle),
+            TokenKind::LBracket | TokenKind::FloatArray => {
+                !matches!(ty, ArgType::Str | ArgType::Handle)
+            }
             _ => false,
         }
     }
@@ -546,14 +594,18 @@ impl<R: Read> Parser<R> {
             (ArgType::Handle, TokenKind::Str) => Arg::Handle(Handle::Str(self.take_string())),
             (ArgType::Handle, TokenKind::Int(v)) => Arg::Handle(Handle::Int(v)),
             (ArgType::Basis, TokenKind::Str) => Arg::Basis(BasisValue::Name(self.take_string())),
-            (ArgType::Basis, TokenKind::LBracket) => {
+            (ArgType::Basis, TokenKind::LBracket | TokenKind::FloatArray) => {
                 return Ok(Arg::Basis(BasisValue::Matrix(self.fixed(spec, a)?)))
             }
-            (ArgType::Matrix, TokenKind::LBracket) => return Ok(Arg::Matrix(self.fixed(spec, a)?)),
-            (ArgType::Bound, TokenKind::LBracket) => return Ok(Arg::Bound(self.fixed(spec, a)?)),
+            (ArgType::Matrix, TokenKind::LBracket | TokenKind::FloatArray) => {
+                return Ok(Arg::Matrix(self.fixed(spec, a)?))
+            }
+            (ArgType::Bound, TokenKind::LBracket | TokenKind::FloatArray) => {
+                return Ok(Arg::Bound(self.fixed(spec, a)?))
+            }
             (
                 ArgType::Ints | ArgType::Floats | ArgType::Strs | ArgType::LooseFloats,
-                TokenKind::LBracket,
+                TokenKind::LBracket | TokenKind::FloatArray,
             ) => {
                 let start = self.span();
                 let v = self.array(Some(spec))?;
@@ -600,7 +652,9 @@ impl<R: Read> Parser<R> {
                     }
                     self.bump();
                 }
-                if self.next_is_array && !matches!(self.peek(), TokenKind::LBracket) {
+                if self.next_is_array
+                    && !matches!(self.peek(), TokenKind::LBracket | TokenKind::FloatArray)
+                {
                     // Two loose arrays in a row (`ColorSamples 1 1 1 1 1 1`): where the first ends is anyone's
                     // guess.
                     let what = format!(
@@ -691,6 +745,26 @@ impl<R: Read> Parser<R> {
                     standard = false;
                     open = false;
                     self.bump();
+                    continue;
+                }
+                TokenKind::FloatArray if !open => {
+                    // A binary float array is a whole bracketed group (§2.2 0310).
+                    let m = self.lex.floats.len();
+                    if m > n - k || run[k..k + m].iter().any(|a| a.ty == ArgType::Int) {
+                        let what = format!(
+                            "{} expects {} ({}), found a float array of {m}",
+                            spec.name,
+                            count(),
+                            names()
+                        );
+                        return Err(self.fail(Some(spec), what));
+                    }
+                    standard &= k == 0 && brackets == 0 && m == n;
+                    brackets += 1;
+                    self.args
+                        .extend(self.lex.floats.iter().map(|&f| Arg::Float(f)));
+                    self.bump();
+                    k += m;
                     continue;
                 }
                 TokenKind::Int(v) => self.args.push(match run[k].ty {
@@ -809,6 +883,10 @@ impl<R: Read> Parser<R> {
     fn array(&mut self, spec: Option<&RequestSpec>) -> Result<ArrayVal, Failure> {
         let open = self.cur;
         self.bump();
+        if open.kind == TokenKind::FloatArray {
+            // A binary float array is a whole bracketed array (§2.2 0310).
+            return Ok(ArrayVal::Floats(self.lex.floats.clone()));
+        }
         self.nums.clear();
         self.strs.clear();
         loop {
@@ -847,7 +925,7 @@ impl<R: Read> Parser<R> {
                 TokenKind::LBracket => {
                     return Err(self.fail(spec, in_request(spec, "arrays do not nest".into())));
                 }
-                TokenKind::Name | TokenKind::Eof => {
+                k if k.ends_request() => {
                     let what = format!(
                         "array opened at {}:{} is not closed before {}",
                         open.line,
@@ -883,7 +961,7 @@ impl<R: Read> Parser<R> {
         let mut list = Vec::new();
         loop {
             match self.peek() {
-                TokenKind::Eof | TokenKind::Name => break,
+                k if k.ends_request() => break,
                 TokenKind::Str => {
                     self.bump();
                     let token = self.take_string();
@@ -895,7 +973,10 @@ impl<R: Read> Parser<R> {
                     if list.is_empty()
                         && matches!(
                             self.cur.kind,
-                            TokenKind::Int(_) | TokenKind::Float(_) | TokenKind::LBracket
+                            TokenKind::Int(_)
+                                | TokenKind::Float(_)
+                                | TokenKind::LBracket
+                                | TokenKind::FloatArray
                         )
                     {
                         if let Some(Arg::Handle(Handle::Str(h))) = self.args.last() {
@@ -929,7 +1010,7 @@ impl<R: Read> Parser<R> {
         let v = match self.peek() {
             TokenKind::Int(_) | TokenKind::Float(_) => return Ok(self.loose_value(spec, token)),
             TokenKind::Str => Value::Str(self.take_string()),
-            TokenKind::LBracket => {
+            TokenKind::LBracket | TokenKind::FloatArray => {
                 return Ok(match self.array(spec)? {
                     ArrayVal::Empty => Value::Floats(Vec::new()),
                     ArrayVal::Ints(v) => Value::Ints(v),
@@ -994,7 +1075,7 @@ impl<R: Read> Parser<R> {
     /// The end of a request without a parameter list: the next token must start a request.
     fn end_of(&mut self, spec: &RequestSpec) -> Result<ParamList, Failure> {
         match self.peek() {
-            TokenKind::Eof | TokenKind::Name => Ok(ParamList::new()),
+            k if k.ends_request() => Ok(ParamList::new()),
             _ => {
                 let takes = if spec.args.is_empty() {
                     "it takes no arguments".to_string()
@@ -1021,7 +1102,7 @@ impl<R: Read> Parser<R> {
         let mut values = Vec::new();
         loop {
             match self.peek() {
-                TokenKind::Eof | TokenKind::Name => break,
+                k if k.ends_request() => break,
                 TokenKind::RBracket => {
                     let what = format!("unexpected ] in {}", name.to_string_lossy());
                     return Err(self.fail(None, what));
