@@ -3,7 +3,8 @@
 //! reason the file is wrong. Prints how many files and requests it parsed. Passes with a notice when the
 //! folder is not there.
 
-use rib_lexer::{Parser, Severity};
+use rib_ast::{Handle, Request, Value};
+use rib_lexer::{Parser, Severity, Source};
 use std::path::{Path, PathBuf};
 
 /// Files with errors, how many, and a phrase every one of their error messages contains.
@@ -45,13 +46,11 @@ fn shared_corpus_parses() {
         let f: Vec<&str> = line.split('\t').collect();
         let (name, encoding, notes) = (f[file_col], f[enc_col], f[notes_col]);
         if encoding != "ascii" {
-            // Binary and gzip input come with the binary decoder.
             skipped.push(name.to_string());
-            continue;
         }
-        let bytes = std::fs::read(root.join(name)).unwrap();
+        let source = Source::open(&root.join(name)).unwrap();
         let mut errors = vec![];
-        for item in Parser::from_bytes(&bytes) {
+        for item in Parser::new(source) {
             match item {
                 Ok(_) => requests += 1,
                 Err(e) if e.severity == Severity::Warning => warnings += 1,
@@ -79,11 +78,100 @@ fn shared_corpus_parses() {
         }
     }
     println!(
-        "conformance: {files} ASCII files, {requests} requests, {warnings} warnings (dialect), {} known-bad \
-         files; {} binary/gzip files left to the binary decoder",
-        KNOWN_ERRORS.len(),
-        skipped.len()
+                "conformance: {files} files ({} of them binary or gzip), {requests} requests, {warnings} warnings \
+         (dialect), {} known-bad files",
+                skipped.len(),
+        KNOWN_ERRORS.len()
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert!(files >= 40, "only {files} ASCII files found");
+    assert!(files >= 50, "only {files} files found");
+    assert!(
+        skipped.len() >= 5,
+        "only {} binary/gzip files found",
+        skipped.len()
+    );
+}
+
+fn requests(root: &Path, name: &str) -> Vec<rib_ast::Spanned<Request>> {
+    Parser::new(Source::open(&root.join(name)).unwrap())
+        .map(|i| i.unwrap_or_else(|e| panic!("{name}: {e:?}")))
+        .collect()
+}
+
+/// The requests of a file as the twins share them: without comments and `version` (the binary files carry
+/// other header lines), numbers as f32 bits whether written as scalars or one-element arrays, integers or
+/// reals (the ASCII twins bracket single values the binary ones do not), and light handles left out (the
+/// Aqsis twins number their lights differently).
+fn twin_key(r: &Request) -> Option<String> {
+    use std::fmt::Write;
+    if matches!(r, Request::ArchiveRecord(_) | Request::Version(_)) {
+        return None;
+    }
+    fn nums(s: &mut String, v: &Value) {
+        match v {
+            Value::Str(x) => write!(s, "{x:?}").unwrap(),
+            Value::Strs(x) => write!(s, "{x:?}").unwrap(),
+            _ => {
+                for f in v.to_floats().unwrap() {
+                    write!(s, "{:08x},", f.to_bits()).unwrap();
+                }
+            }
+        }
+    }
+    let mut s = String::from_utf8_lossy(r.name()).into_owned();
+    r.for_each_arg(|spec, a| {
+        s.push(' ');
+        match a {
+            rib_ast::ArgRef::Handle(Handle::Int(_)) => s.push('h'),
+            rib_ast::ArgRef::Int(i) => nums(&mut s, &Value::Int(i)),
+            rib_ast::ArgRef::Float(f) => nums(&mut s, &Value::Float(f)),
+            rib_ast::ArgRef::Floats(f) => nums(&mut s, &Value::Floats(f.to_vec())),
+            rib_ast::ArgRef::Ints(i) => nums(&mut s, &Value::Ints(i.to_vec())),
+            other => write!(s, "{}={other:?}", spec.name).unwrap(),
+        }
+    });
+    for p in r.params().into_iter().flat_map(|p| p.iter()) {
+        write!(s, " {:?}=", p.token).unwrap();
+        nums(&mut s, &p.value);
+    }
+    Some(s)
+}
+
+#[test]
+fn binary_and_gzip_twins_give_the_ascii_requests() {
+    let Some(root) = shared_corpus() else {
+        println!("notice: ../shared/corpus is not here; binary twins skipped");
+        return;
+    };
+    let pairs = [
+        (
+            "aqsis__aqsis/ribfiles__torus_bin.rib",
+            "aqsis__aqsis/ribfiles__torus_gzip.rib.gz",
+        ),
+        (
+            "aqsis__aqsis/ribfiles__torus_bin_gzip.rib.gz",
+            "aqsis__aqsis/ribfiles__torus_gzip.rib.gz",
+        ),
+        (
+            "s-cherepanov__ricpp/ricpp2__RibSamples__testbin.rib",
+            "s-cherepanov__ricpp/ricpp2__RibSamples__testascii.rib",
+        ),
+    ];
+    for (bin, ascii) in pairs {
+        let b: Vec<String> = requests(&root, bin)
+            .iter()
+            .filter_map(|r| twin_key(&r.value))
+            .collect();
+        let a: Vec<String> = requests(&root, ascii)
+            .iter()
+            .filter_map(|r| twin_key(&r.value))
+            .collect();
+        assert!(a.len() > 10, "{ascii}: {} requests", a.len());
+        assert_eq!(b, a, "{bin} vs {ascii}");
+    }
+    // The gzip of the binary file is the binary file, to the byte: same requests, same spans.
+    assert_eq!(
+        requests(&root, "aqsis__aqsis/ribfiles__torus_bin.rib"),
+        requests(&root, "aqsis__aqsis/ribfiles__torus_bin_gzip.rib.gz")
+    );
 }

@@ -683,8 +683,54 @@ proptest! {
         let expected: Vec<Request> = items.iter().map(|(r, _)| canonical(r)).collect();
         let got_keys: Vec<String> = got.iter().map(key).collect();
         let expected_keys: Vec<String> = expected.iter().map(key).collect();
-        prop_assert_eq!(got_keys, expected_keys, "RIB:\n{}", shown);
+                prop_assert_eq!(got_keys, expected_keys, "RIB:\n{}", shown);
         prop_assert_eq!(got, expected, "RIB:\n{}", shown);
+    }
+
+    /// ASCII -> requests -> binary (rib-binary's encoder) -> requests gives the ASCII requests, bit for bit;
+    /// the binary form is also read in 1-to-7-byte pieces, so that refills inside binary tokens are exercised.
+    #[test]
+    fn ascii_to_binary_to_requests_is_exact(
+        items in vec(item(), 1..=20),
+        chunk in 1usize..8,
+    ) {
+        let text = print_all(&items, true);
+        let ascii: Vec<Request> = rib_lexer::parse_bytes(&text)
+            .into_iter()
+            .map(|i| i.map(|r| r.value).map_err(|e| e.message))
+            .collect::<Result<_, _>>()
+            .unwrap();
+        let mut enc = rib_binary::Encoder::new();
+        for r in &ascii {
+            enc.request(r).unwrap();
+        }
+        let bin = enc.into_output();
+        let whole: Vec<Request> = rib_lexer::parse_bytes(&bin)
+            .into_iter()
+            .map(|i| i.map(|r| r.value).map_err(|e| format!("{} at byte {}", e.message, e.span.offset)))
+            .collect::<Result<_, _>>()
+            .map_err(TestCaseError::fail)?;
+        prop_assert_eq!(whole.iter().map(key).collect::<Vec<_>>(), ascii.iter().map(key).collect::<Vec<_>>());
+        prop_assert_eq!(&whole, &ascii);
+        let pieces: Vec<Request> = rib_lexer::Parser::new(Pieces { data: &bin, chunk })
+            .map(|i| i.unwrap().value)
+            .collect();
+        prop_assert_eq!(pieces.iter().map(key).collect::<Vec<_>>(), ascii.iter().map(key).collect::<Vec<_>>());
+    }
+}
+
+/// A reader that hands its bytes out a few at a time.
+struct Pieces<'a> {
+    data: &'a [u8],
+    chunk: usize,
+}
+
+impl std::io::Read for Pieces<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.chunk.min(buf.len()).min(self.data.len());
+        buf[..n].copy_from_slice(&self.data[..n]);
+        self.data = &self.data[n..];
+        Ok(n)
     }
 }
 

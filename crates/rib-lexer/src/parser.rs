@@ -490,7 +490,7 @@ impl<R: Read> Parser<R> {
             }
             LexError::UnterminatedString => "unterminated string".into(),
             LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),
-            LexError::Binary(e) => format!("{e} ({})", e.rispec_name()),
+            LexError::Binary(e) => format!("{e} [RISpec error {}]", e.rispec_name()),
         }
     }
 
