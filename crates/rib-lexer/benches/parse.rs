@@ -126,3 +126,31 @@ fn gzip_parse(b: Bencher) {
         n
     });
 }
+
+/// The same requests encoded as binary RIB (rib-binary's encoder): decode and parse. Counter: bytes of the
+/// ASCII file, so that MB/s compare the same requests (issue 3's target: at least 2x the ASCII parse).
+#[divan::bench(sample_count = 10)]
+fn binary_parse(b: Bencher) {
+    static BIN: OnceLock<Vec<u8>> = OnceLock::new();
+    let data = input();
+    let bin = BIN.get_or_init(|| {
+        let mut enc = rib_binary::Encoder::new();
+        for item in Parser::from_bytes(data) {
+            enc.request(&item.unwrap().value).unwrap();
+        }
+        let out = enc.into_output();
+        eprintln!(
+            "binary encoding: {} bytes for {} ASCII bytes",
+            out.len(),
+            data.len()
+        );
+        out
+    });
+    b.counter(BytesCount::of_slice(data)).bench(|| {
+        let mut n = 0usize;
+        for item in Parser::from_bytes(divan::black_box(bin.as_slice())) {
+            n += item.is_ok() as usize;
+        }
+        n
+    });
+}
