@@ -50,7 +50,7 @@ impl TokenKind {
 }
 
 /// Facts about malformed input, as tokens (rustc_lexer style).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LexError {
     /// `.`, `-`, `1e`, `01a3` (§1.3 "invalid").
     InvalidNumber,
@@ -62,8 +62,9 @@ pub enum LexError {
     UnterminatedString,
     /// A control byte outside any token.
     UnexpectedByte(u8),
-    /// A malformed binary token or a reference to an undefined code (§2.2).
-    Binary(BinError),
+    /// A malformed binary token or a reference to an undefined code (§2.2); what it is, is in
+    /// [`Lexer::bin_error`] (kept out of the token so that tokens stay small).
+    Binary,
 }
 
 /// A token: its kind, its range in the current window, and where it starts (1-based line and byte column).
@@ -152,6 +153,8 @@ pub struct Lexer {
     pub floats: Vec<f32>,
     /// The stream's binary request and string definitions (§2.2 0314-0320).
     pub defs: Definitions,
+    /// The error of the last `LexError::Binary` token.
+    pub bin_error: Option<BinError>,
     line: u32,
     /// Absolute offset of the first byte of the current line.
     line_start: u64,
@@ -167,6 +170,7 @@ impl Default for Lexer {
             string: Vec::new(),
             floats: Vec::new(),
             defs: Definitions::new(),
+            bin_error: None,
             line: 1,
             line_start: 0,
             frac_guess: 5,
@@ -481,13 +485,16 @@ impl Lexer {
         }
     }
 
+    fn binary_error(&mut self, e: BinError) -> TokenKind {
+        self.bin_error = Some(e);
+        TokenKind::Error(LexError::Binary)
+    }
+
     /// A binary token at `buf[pos]` (a byte >= 0200), resolved against the stream's definitions.
     fn binary(&mut self, buf: &[u8], pos: usize, eof: bool) -> Binary {
         let (token, end) = match rib_binary::decode(buf, pos, eof) {
             Decoded::NeedMore => return Binary::NeedMore,
-            Decoded::Error { error, end } => {
-                return Binary::Token(TokenKind::Error(LexError::Binary(error)), end)
-            }
+            Decoded::Error { error, end } => return Binary::Token(self.binary_error(error), end),
             Decoded::Token { token, end } => (token, end),
         };
         let kind = match token {
@@ -504,7 +511,7 @@ impl Lexer {
                     self.string.extend_from_slice(s);
                     TokenKind::Str
                 }
-                Err(e) => TokenKind::Error(LexError::Binary(e)),
+                Err(e) => self.binary_error(e),
             },
             BinToken::FloatArray { payload, .. } => {
                 self.floats.clear();
@@ -518,7 +525,7 @@ impl Lexer {
                     self.string.extend_from_slice(name);
                     TokenKind::EncodedName
                 }
-                Err(e) => TokenKind::Error(LexError::Binary(e)),
+                Err(e) => self.binary_error(e),
             },
             BinToken::EndOfStream => TokenKind::EndOfStream,
             BinToken::DefineRequest(_) | BinToken::DefineString(_) => {
@@ -552,10 +559,10 @@ impl Lexer {
                         define,
                         found: token.describe(),
                     };
-                    return Binary::Token(TokenKind::Error(LexError::Binary(error)), at);
+                    return Binary::Token(self.binary_error(error), at);
                 }
                 Decoded::Error { error, end } => {
-                    return Binary::Token(TokenKind::Error(LexError::Binary(error)), end)
+                    return Binary::Token(self.binary_error(error), end)
                 }
             },
             Some(b'"') => match self.string(buf, at, eof) {
@@ -570,12 +577,12 @@ impl Lexer {
                     "the end of input"
                 };
                 let error = BinError::DefineWithoutString { define, found };
-                return Binary::Token(TokenKind::Error(LexError::Binary(error)), at);
+                return Binary::Token(self.binary_error(error), at);
             }
         };
         match self.defs.complete(define, &self.string) {
             Ok(()) => Binary::Defined(end),
-            Err(e) => Binary::Token(TokenKind::Error(LexError::Binary(e)), end),
+            Err(e) => Binary::Token(self.binary_error(e), end),
         }
     }
 
@@ -1096,6 +1103,16 @@ mod tests {
         let (pos, _) = lx.number_run(buf, 0, 0, true, &mut nums);
         assert_eq!(pos, buf.len());
         assert_eq!(nums.floats, vec![11234567890123456.7890120f32, -5.0]);
+    }
+
+    #[test]
+    fn tokens_stay_small() {
+        // The parser copies the current token on every step; a payload in an error variant once tripled it.
+        assert!(
+            std::mem::size_of::<TokenKind>() <= 8,
+            "{}",
+            std::mem::size_of::<TokenKind>()
+        );
     }
 
     #[test]

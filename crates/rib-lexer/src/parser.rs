@@ -391,6 +391,13 @@ impl<R: Read> Parser<R> {
             }
         };
         let item = match result {
+            // The common case first, built straight into the return value.
+            Ok(value) if self.trailing.is_none() && self.warnings.is_empty() => {
+                return Some(Ok(Spanned {
+                    value,
+                    span: self.span_from(start),
+                }));
+            }
             Ok(value) => {
                 let item = Ok(Spanned {
                     value,
@@ -490,7 +497,10 @@ impl<R: Read> Parser<R> {
             }
             LexError::UnterminatedString => "unterminated string".into(),
             LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),
-            LexError::Binary(e) => format!("{e} [RISpec error {}]", e.rispec_name()),
+            LexError::Binary => match &self.lex.bin_error {
+                Some(e) => format!("{e} [RISpec error {}]", e.rispec_name()),
+                None => "malformed binary token".into(),
+            },
         }
     }
 
@@ -549,6 +559,7 @@ impl<R: Read> Parser<R> {
         RString::new(&self.lex.string)
     }
 
+    #[inline(always)]
     fn parse_known(&mut self, spec: &'static RequestSpec) -> Result<Request, Failure> {
         self.args.clear();
         let args = spec.args;
