@@ -5,6 +5,7 @@ use flate2::bufread::MultiGzDecoder;
 use std::fs::File;
 use std::io::{self, BufReader, Cursor, Read};
 use std::path::Path;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 
 /// The bytes of a RIB stream, inflated when gzip.
 pub struct Source {
@@ -14,7 +15,7 @@ pub struct Source {
 
 impl Source {
     /// Sniffs the first two bytes of `reader`.
-    pub fn new(mut reader: impl Read + 'static) -> io::Result<Source> {
+    pub fn new(mut reader: impl Read + Send + 'static) -> io::Result<Source> {
         let mut magic = [0u8; 2];
         let mut n = 0;
         while n < 2 {
@@ -29,7 +30,7 @@ impl Source {
         if magic[..n] == [0x1f, 0x8b] {
             let inflate = MultiGzDecoder::new(BufReader::with_capacity(1 << 16, whole));
             return Ok(Source {
-                reader: Box::new(inflate),
+                reader: Box::new(ReadAhead::spawn(inflate)),
                 gzip: true,
             });
         }
@@ -54,6 +55,91 @@ impl Source {
     /// Whether the stream was gzip.
     pub fn is_gzip(&self) -> bool {
         self.gzip
+    }
+}
+
+/// Inflation on a second thread, a few chunks ahead of the parser: the two take about as long as each other,
+/// so this halves the wall time of gzip input on two cores. Memory: `AHEAD` chunks of `CHUNK` bytes.
+struct ReadAhead {
+    chunks: Receiver<io::Result<Vec<u8>>>,
+    spare: SyncSender<Vec<u8>>,
+    current: Vec<u8>,
+    at: usize,
+    done: bool,
+}
+
+const CHUNK: usize = 256 * 1024;
+const AHEAD: usize = 3;
+
+impl ReadAhead {
+    fn spawn(mut reader: impl Read + Send + 'static) -> ReadAhead {
+        let (send, chunks) = sync_channel::<io::Result<Vec<u8>>>(AHEAD);
+        let (spare, spares) = sync_channel::<Vec<u8>>(AHEAD + 2);
+        std::thread::spawn(move || loop {
+            let mut buf = spares.try_recv().unwrap_or_default();
+            buf.resize(CHUNK, 0);
+            let mut n = 0;
+            let result = loop {
+                match reader.read(&mut buf[n..]) {
+                    Ok(0) => break Ok(()),
+                    Ok(k) => {
+                        n += k;
+                        if n == CHUNK {
+                            break Ok(());
+                        }
+                    }
+                    Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                    Err(e) => break Err(e),
+                }
+            };
+            buf.truncate(n);
+            let end = n == 0 || result.is_err();
+            if n > 0 && send.send(Ok(buf)).is_err() {
+                return; // the reader was dropped
+            }
+            if let Err(e) = result {
+                let _ = send.send(Err(e));
+            }
+            if end {
+                return;
+            }
+        });
+        ReadAhead {
+            chunks,
+            spare,
+            current: Vec::new(),
+            at: 0,
+            done: false,
+        }
+    }
+}
+
+impl Read for ReadAhead {
+    fn read(&mut self, out: &mut [u8]) -> io::Result<usize> {
+        while self.at == self.current.len() {
+            if self.done {
+                return Ok(0);
+            }
+            match self.chunks.recv() {
+                Ok(Ok(chunk)) => {
+                    let old = std::mem::replace(&mut self.current, chunk);
+                    let _ = self.spare.try_send(old);
+                    self.at = 0;
+                }
+                Ok(Err(e)) => {
+                    self.done = true;
+                    return Err(e);
+                }
+                Err(_) => {
+                    self.done = true;
+                    return Ok(0);
+                }
+            }
+        }
+        let n = out.len().min(self.current.len() - self.at);
+        out[..n].copy_from_slice(&self.current[self.at..self.at + n]);
+        self.at += n;
+        Ok(n)
     }
 }
 
