@@ -115,6 +115,15 @@ impl Numbers {
     }
 }
 
+/// What [`Lexer::space`] found.
+enum Space {
+    Skipped(usize),
+    /// A token starts here.
+    Token,
+    NeedMore,
+    End,
+}
+
 /// What a binary token came to.
 enum Binary {
     Token(TokenKind, usize),
@@ -257,32 +266,12 @@ impl Lexer {
         out: &mut Token,
     ) -> Step {
         'token: loop {
-            // Whitespace, counting lines: LF, CRLF and a lone CR each end a line.
             loop {
-                let Some(&b) = buf.get(pos) else {
-                    return if eof { Step::Eof } else { Step::NeedMore(pos) };
-                };
-                match b {
-                    // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED;
-                    // we chose lenience).
-                    b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
-                    b'\n' => {
-                        pos += 1;
-                        self.line += 1;
-                        self.line_start = base + pos as u64;
-                    }
-                    b'\r' => {
-                        match buf.get(pos + 1) {
-                            Some(b'\n') => {}
-                            None if !eof => return Step::NeedMore(pos),
-                            _ => {
-                                self.line += 1;
-                                self.line_start = base + pos as u64 + 1;
-                            }
-                        }
-                        pos += 1;
-                    }
-                    _ => break,
+                match self.space(buf, base, pos, eof) {
+                    Space::Skipped(p) => pos = p,
+                    Space::Token => break,
+                    Space::NeedMore => return Step::NeedMore(pos),
+                    Space::End => return Step::Eof,
                 }
             }
             let start = pos;
@@ -432,27 +421,15 @@ impl Lexer {
             *real = is_real;
             last = last_here;
             self.frac_guess = guess;
-            let Some(&b) = buf.get(pos) else {
-                return (pos, last);
-            };
-            match b {
-                b' ' | b'\t' | 0x0b | 0x0c => pos += 1,
-                b'\n' => {
-                    pos += 1;
-                    self.line += 1;
-                    self.line_start = base + pos as u64;
+            match self.space(buf, base, pos, eof) {
+                Space::Skipped(p) => {
+                    pos = p;
+                    continue;
                 }
-                b'\r' => {
-                    match buf.get(pos + 1) {
-                        Some(b'\n') => {}
-                        None if !eof => return (pos, last),
-                        _ => {
-                            self.line += 1;
-                            self.line_start = base + pos as u64 + 1;
-                        }
-                    }
-                    pos += 1;
-                }
+                Space::NeedMore | Space::End => return (pos, last),
+                Space::Token => {}
+            }
+            match buf[pos] {
                 b'0'..=b'9' | b'+' | b'-' | b'.' => match number(buf, pos, eof) {
                     Some((TokenKind::Float(v), end)) => {
                         if !*real {
@@ -583,6 +560,36 @@ impl Lexer {
         match self.defs.complete(define, &self.string) {
             Ok(()) => Binary::Defined(end),
             Err(e) => Binary::Token(self.binary_error(e), end),
+        }
+    }
+
+    /// One step over whitespace at `pos`, counting lines: LF, CRLF and a lone CR each end a line.
+    #[inline(always)]
+    fn space(&mut self, buf: &[u8], base: u64, pos: usize, eof: bool) -> Space {
+        let Some(&b) = buf.get(pos) else {
+            return if eof { Space::End } else { Space::NeedMore };
+        };
+        match b {
+            // Space and tab (§1.1), and FF/VT as C's isspace has them (RISpec's list is UNCONFIRMED; we chose
+            // lenience).
+            b' ' | b'\t' | 0x0b | 0x0c => Space::Skipped(pos + 1),
+            b'\n' => {
+                self.line += 1;
+                self.line_start = base + pos as u64 + 1;
+                Space::Skipped(pos + 1)
+            }
+            b'\r' => {
+                match buf.get(pos + 1) {
+                    Some(b'\n') => {}
+                    None if !eof => return Space::NeedMore,
+                    _ => {
+                        self.line += 1;
+                        self.line_start = base + pos as u64 + 1;
+                    }
+                }
+                Space::Skipped(pos + 1)
+            }
+            _ => Space::Token,
         }
     }
 

@@ -654,15 +654,7 @@ impl<R: Read> Parser<R> {
             }
             (ArgType::Ints | ArgType::Floats, TokenKind::Int(_) | TokenKind::Float(_)) => {
                 let first = self.span();
-                self.nums.clear();
-                loop {
-                    match self.peek() {
-                        TokenKind::Int(v) => self.nums.push_int(v),
-                        TokenKind::Float(v) => self.nums.push_float(v),
-                        _ => break,
-                    }
-                    self.bump();
-                }
+                self.loose_numbers();
                 if self.next_is_array
                     && !matches!(self.peek(), TokenKind::LBracket | TokenKind::FloatArray)
                 {
@@ -1043,21 +1035,26 @@ impl<R: Read> Parser<R> {
         Ok(v)
     }
 
-    /// A number as a parameter value. More numbers after it are a loose array, which RISpec does not allow
-    /// (§1.7 rule 6) and RiCPP reads as an array: kept, with a warning.
-    fn loose_value(&mut self, spec: Option<&RequestSpec>, token: &RString) -> Value {
-        let first = self.span();
+    /// Numbers without brackets, up to the first token that is not one, into `nums`; how many.
+    fn loose_numbers(&mut self) -> usize {
         self.nums.clear();
         let mut n = 0;
         loop {
             match self.peek() {
                 TokenKind::Int(v) => self.nums.push_int(v),
                 TokenKind::Float(v) => self.nums.push_float(v),
-                _ => break,
+                _ => return n,
             }
             self.bump();
             n += 1;
         }
+    }
+
+    /// A number as a parameter value. More numbers after it are a loose array, which RISpec does not allow
+    /// (§1.7 rule 6) and RiCPP reads as an array: kept, with a warning.
+    fn loose_value(&mut self, spec: Option<&RequestSpec>, token: &RString) -> Value {
+        let first = self.span();
+        let n = self.loose_numbers();
         let nums = &self.nums;
         if n == 1 {
             return if nums.real {
