@@ -1,0 +1,313 @@
+//! The diagnostic codes: one table, read by the validator (each diagnostic points at its entry), by `rib lint`
+//! (code and severity in every report) and by the generated page `docs/lint-codes.md` (see [`markdown`]).
+//! A code never changes meaning once published; a retired rule keeps its number.
+
+/// How bad a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    Warning,
+    Error,
+}
+
+impl Severity {
+    pub const fn name(self) -> &'static str {
+        match self {
+            Severity::Warning => "warning",
+            Severity::Error => "error",
+        }
+    }
+}
+
+/// One rule: its stable code, what it checks, and a wrong and a right RIB example (both complete streams;
+/// `tests/codes.rs` lints them: the wrong one must give this code, the right one nothing).
+#[derive(Debug, PartialEq, Eq)]
+pub struct Code {
+    /// `E0001`...: errors; `W0001`...: warnings.
+    pub code: &'static str,
+    /// A short name, for `--format json` readers and the docs' anchors.
+    pub name: &'static str,
+    pub severity: Severity,
+    pub title: &'static str,
+    pub explanation: &'static str,
+    pub wrong: &'static str,
+    pub right: &'static str,
+}
+
+macro_rules! codes {
+    ($( $(#[$m:meta])* $id:ident = $code:literal $name:literal $sev:ident {
+        title: $title:literal,
+        explanation: $expl:literal,
+        wrong: $wrong:literal,
+        right: $right:literal $(,)?
+    } )*) => {
+        $( $(#[$m])* pub static $id: Code = Code {
+            code: $code,
+            name: $name,
+            severity: Severity::$sev,
+            title: $title,
+            explanation: $expl,
+            wrong: $wrong,
+            right: $right,
+        }; )*
+
+        /// Every code, in order.
+        pub static CODES: &[&Code] = &[ $( &$id, )* ];
+    };
+}
+
+codes! {
+    /// Any error of the parser: the request is not in the stream.
+    PARSE_ERROR = "E0001" "parse-error" Error {
+        title: "The request could not be read",
+        explanation: "The parser could not read the request (a malformed number or string, a missing or \
+            wrong-typed argument, stray tokens after a complete request). The request is left out of the stream \
+            and reading resumes at the next request name (RIB-FACTS §1).",
+        wrong: "WorldBegin\nTranslate 0 0 \"five\"\nWorldEnd\n",
+        right: "WorldBegin\nTranslate 0 0 5\nWorldEnd\n",
+    }
+    UNKNOWN_REQUEST = "E0002" "unknown-request" Error {
+        title: "Unknown request",
+        explanation: "The request name is not in the request table (RISpec's `unregistered` error, RIB-FACTS \
+            §1.6). Request names are case-sensitive; an unquoted string also reads as a request name. The help \
+            line names the closest known request.",
+        wrong: "WorldBegin\nSphre 1 -1 1 360\nWorldEnd\n",
+        right: "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    }
+    WRONG_BLOCK = "E0003" "wrong-block" Error {
+        title: "Request not allowed in this block",
+        explanation: "Each request is legal only in some modes (RIB-FACTS §4.3, the `modes` column of the \
+            request table): FrameBegin only at the top level, WorldBegin only outside a world, texture making \
+            and options only outside a world, and so on. The whole block stack is checked, not only the \
+            innermost block.",
+        wrong: "WorldBegin\nFrameBegin 1\nFrameEnd\nWorldEnd\n",
+        right: "FrameBegin 1\nWorldBegin\nWorldEnd\nFrameEnd\n",
+    }
+    OUTSIDE_WORLD = "E0004" "outside-world" Error {
+        title: "Geometry outside a world or object definition",
+        explanation: "Geometric primitives, solids and object instances are legal only inside \
+            WorldBegin/WorldEnd or ObjectBegin/ObjectEnd (RIB-FACTS §4.1, §4.2). This holds under any number of \
+            AttributeBegin/TransformBegin blocks: Aqsis checks only the innermost block and lets a sphere inside \
+            a TransformBegin before WorldBegin through.",
+        wrong: "Format 640 480 1\nTransformBegin\nSphere 1 -1 1 360\nTransformEnd\nWorldBegin\nWorldEnd\n",
+        right: "Format 640 480 1\nWorldBegin\nTransformBegin\nSphere 1 -1 1 360\nTransformEnd\nWorldEnd\n",
+    }
+    OPTION_IN_WORLD = "E0005" "option-in-world" Error {
+        title: "Option after WorldBegin",
+        explanation: "WorldBegin freezes the options (camera, display, image and quality settings) until the \
+            picture is done (RIB-FACTS §4.5; the seed's WorldBegin text). Set them before WorldBegin.",
+        wrong: "WorldBegin\nFormat 640 480 1\nWorldEnd\n",
+        right: "Format 640 480 1\nWorldBegin\nWorldEnd\n",
+    }
+    NOT_IN_OBJECT = "E0006" "not-in-object" Error {
+        title: "Request not allowed inside an object definition",
+        explanation: "An ObjectBegin/ObjectEnd block holds geometry and attributes to instance later; options, \
+            light sources, frames, worlds and other object definitions may not stand in it (RIB-FACTS §4.3, \
+            \"Forbidden inside ObjectBegin/ObjectEnd\").",
+        wrong: "WorldBegin\nObjectBegin 1\nLightSource \"pointlight\" 2\nObjectEnd\nWorldEnd\n",
+        right: "WorldBegin\nLightSource \"pointlight\" 2\nObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nWorldEnd\n",
+    }
+    UNMATCHED_END = "E0007" "unmatched-end" Error {
+        title: "End without its Begin",
+        explanation: "An End request (AttributeEnd, WorldEnd, MotionEnd...) closes a block that is not open \
+            (RIB-FACTS §4.1).",
+        wrong: "WorldBegin\nAttributeEnd\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nAttributeEnd\nWorldEnd\n",
+    }
+    OVERLAPPING_BLOCKS = "E0008" "overlapping-blocks" Error {
+        title: "Blocks overlap",
+        explanation: "Blocks may nest but never overlap (the seed: \"it is never legal for the blocks to \
+            overlap\"): an End must close the innermost open block. `AttributeBegin TransformBegin AttributeEnd` \
+            closes the Attribute block while the Transform block inside it is still open. The validator then \
+            treats the inner blocks as closed.",
+        wrong: "WorldBegin\nAttributeBegin\nTransformBegin\nAttributeEnd\nTransformEnd\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nTransformBegin\nTransformEnd\nAttributeEnd\nWorldEnd\n",
+    }
+    UNCLOSED_BLOCK = "E0009" "unclosed-block" Error {
+        title: "Block never closed",
+        explanation: "A block is still open at the end of the stream; the diagnostic points at its Begin \
+            (RIB-FACTS §4.1).",
+        wrong: "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\n",
+        right: "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\nWorldEnd\n",
+    }
+    ELSE_WITHOUT_IF = "E0010" "else-without-if" Error {
+        title: "ElseIf or Else outside an If block",
+        explanation: "ElseIf and Else continue an IfBegin/IfEnd block, and come before its Else (PRMan's \
+            conditional RIB, RIB-FACTS §3.4, §4.1).",
+        wrong: "WorldBegin\nElse\nWorldEnd\n",
+        right: "WorldBegin\nIfBegin \"$pass == 'beauty'\"\nElse\nIfEnd\nWorldEnd\n",
+    }
+    UNKNOWN_LIGHT = "E0011" "unknown-light" Error {
+        title: "Unknown or dead light handle",
+        explanation: "Illuminate names a light that no LightSource or AreaLightSource has made, or one whose \
+            World or Frame block has ended (the seed: lights made inside a world or frame block are removed at \
+            its end, invalidating their handles). `1` and `\"1\"` are the same handle, as in Aqsis and PRMan. \
+            Not checked after a ReadArchive or in a fragment, where the light may come from elsewhere.",
+        wrong: "WorldBegin\nIlluminate 1 1\nWorldEnd\n",
+        right: "WorldBegin\nLightSource \"pointlight\" 1\nIlluminate 1 1\nWorldEnd\n",
+    }
+    UNKNOWN_OBJECT = "E0012" "unknown-object" Error {
+        title: "Unknown or dead object handle",
+        explanation: "ObjectInstance names an object that no ObjectBegin has defined, or one defined inside a \
+            World or Frame block that has ended (the seed: retained objects are removed at the end of the block \
+            that made them). Define objects used in several frames before the first FrameBegin.",
+        wrong: "FrameBegin 1\nObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nFrameEnd\nFrameBegin 2\nWorldBegin\n\
+            ObjectInstance 1\nWorldEnd\nFrameEnd\n",
+        right: "ObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nFrameBegin 1\nFrameEnd\nFrameBegin 2\nWorldBegin\n\
+            ObjectInstance 1\nWorldEnd\nFrameEnd\n",
+    }
+    NOT_IN_MOTION = "E0013" "not-in-motion" Error {
+        title: "Request not allowed in a motion block",
+        explanation: "Only the requests of the seed's \"Moving Commands\" table (transformations, geometry, \
+            Bound, Detail and the shading requests Color, Opacity, light sources and shaders) may stand inside \
+            MotionBegin/MotionEnd (RIB-FACTS §4.4; the `motion` flag of the request table).",
+        wrong: "WorldBegin\nMotionBegin [0 1]\nSides 1\nSides 2\nMotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0 0 1\nMotionEnd\nWorldEnd\n",
+    }
+    MOTION_MIXED = "E0014" "motion-mixed-requests" Error {
+        title: "Different requests in one motion block",
+        explanation: "A motion block holds one request per time sample, all of the same kind (the seed: \"Only \
+            one type of RenderMan Interface command can be executed within this sequence\").",
+        wrong: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nRotate 90 0 0 1\nMotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+    }
+    MOTION_COUNT = "E0015" "motion-sample-count" Error {
+        title: "Motion block with more or fewer requests than times",
+        explanation: "MotionBegin's array gives n times; the block must hold exactly n requests, one per time \
+            (RIB-FACTS §4.4, §8 item 17).",
+        wrong: "WorldBegin\nMotionBegin [0 0.5 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+    }
+    MOTION_TIMES = "E0016" "motion-times" Error {
+        title: "Motion times not strictly increasing",
+        explanation: "The times of MotionBegin must be given in increasing order (the seed's MotionBegin), and \
+            there must be at least one.",
+        wrong: "WorldBegin\nMotionBegin [1 0]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+    }
+    NESTED_MOTION = "E0017" "nested-motion" Error {
+        title: "Motion block inside a motion block",
+        explanation: "Motion blocks do not nest (RIB-FACTS §4.1). Give each moving request its own block, one \
+            after the other.",
+        wrong: "WorldBegin\nMotionBegin [0 1]\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\n\
+            MotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+    }
+    MOTION_SAMPLES_DIFFER = "E0018" "motion-samples-differ" Error {
+        title: "Motion samples differ in more than numbers",
+        explanation: "Only numeric values are interpolated between the samples of a motion block (the seed), \
+            so every sample must have the same strings, the same parameter tokens in the same order, the same \
+            number of values in each, and the same integer arguments (counts and vertex indices are topology, \
+            not motion).",
+        wrong: "WorldBegin\nMotionBegin [0 1]\nSurface \"plastic\" \"Kd\" 0.5\nSurface \"matte\" \"Kd\" 0.8\n\
+            MotionEnd\nWorldEnd\n",
+        right: "WorldBegin\nMotionBegin [0 1]\nSurface \"plastic\" \"Kd\" 0.5\nSurface \"plastic\" \"Kd\" 0.8\n\
+            MotionEnd\nWorldEnd\n",
+    }
+    SKEW_ANGLE = "E0019" "skew-angle" Error {
+        title: "Skew angle out of range",
+        explanation: "Skew's angle must be less than the angle between its two axes, and greater than that \
+            angle minus 180 degrees (the seed's Skew; `skew_check.py`); neither axis may be zero.",
+        wrong: "WorldBegin\nSkew 90 0 1 0 1 0 0\nWorldEnd\n",
+        right: "WorldBegin\nSkew 45 0 1 0 1 0 0\nWorldEnd\n",
+    }
+    ROTATE_ZERO_AXIS = "E0020" "rotate-zero-axis" Error {
+        title: "Rotation about a zero axis",
+        explanation: "Rotate turns about the axis (dx, dy, dz); a zero vector gives no axis (the seed's \
+            Rotate).",
+        wrong: "WorldBegin\nRotate 45 0 0 0\nWorldEnd\n",
+        right: "WorldBegin\nRotate 45 0 0 1\nWorldEnd\n",
+    }
+    BAD_DECLARATION = "E0021" "bad-declaration" Error {
+        title: "Malformed declaration",
+        explanation: "A declaration is `[class] [type] ['[' n ']']` (RIB-FACTS §5.1, the seed's Declare), in \
+            Declare's second argument or before the name in an inline parameter token (`\"varying float[2] \
+            st\"`). Classes: constant, uniform, varying, vertex, facevarying, facevertex; types: float, integer, \
+            string, color, point, vector, normal, hpoint, matrix (and Aqsis' and Pixie's mpoint, double, \
+            htpoint).",
+        wrong: "Declare \"temperature\" \"varying flaot\"\n",
+        right: "Declare \"temperature\" \"varying float\"\n",
+    }
+    VALUE_TYPE = "E0022" "value-type" Error {
+        title: "Parameter value does not fit its type",
+        explanation: "An integer parameter needs integer values (2.5 is an error; Aqsis rejects even 2.0), a \
+            string parameter needs strings, and a numeric parameter needs numbers; an integer for a float is \
+            fine (RIB-FACTS §5.1 \"Value-type rules\"). The type comes from an inline declaration, a Declare, \
+            or the predeclared tokens (§6.1).",
+        wrong: "WorldBegin\nSurface \"stripes\" \"uniform integer count\" 2.5\nWorldEnd\n",
+        right: "WorldBegin\nSurface \"stripes\" \"uniform integer count\" 3\nWorldEnd\n",
+    }
+    VALUE_COUNT = "E0023" "value-count" Error {
+        title: "Parameter value count is not a whole number of elements",
+        explanation: "A parameter's values come in whole elements of its type: 3 numbers per point, vector, \
+            normal or color (ncomps after ColorSamples), 4 per hpoint, 16 per matrix, times the array size of \
+            the declaration (RIB-FACTS §5.1 types table).",
+        wrong: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0]\nWorldEnd\n",
+        right: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0 0]\nWorldEnd\n",
+    }
+    /// The parser's warnings: input read in another implementation's dialect, or a stream end marker.
+    PARSE_WARNING = "W0001" "parse-warning" Warning {
+        title: "Read in another implementation's dialect",
+        explanation: "The request is read as RIB allows only in another implementation (RiCPP's loose brackets, \
+            RIB-FACTS §1.7), or a 0377 byte ended the stream early (§8 item 19). The request is kept with the \
+            meaning that dialect gives it.",
+        wrong: "Format [640 480 1]\n",
+        right: "Format 640 480 1\n",
+    }
+    UNDECLARED_PARAMETER = "W0002" "undeclared-parameter" Warning {
+        title: "Undeclared parameter",
+        explanation: "A parameter token with no inline declaration names neither a predeclared token \
+            (RIB-FACTS §6.1) nor one declared earlier with Declare, so its type is not known here (Aqsis: \
+            \"undeclared token\"). A warning, not an error: renderers predeclare more tokens than §6.1 lists, \
+            and read shader parameters from the compiled shader. Reported once per token.",
+        wrong: "WorldBegin\nSurface \"stripes\" \"frequency\" 4\nWorldEnd\n",
+        right: "Declare \"frequency\" \"uniform float\"\nWorldBegin\nSurface \"stripes\" \"frequency\" 4\nWorldEnd\n",
+    }
+    SINGULAR_MATRIX = "W0003" "singular-matrix" Warning {
+        title: "Singular transformation matrix",
+        explanation: "The matrix of Transform or ConcatTransform has a zero determinant: it flattens space, \
+            so normals and the inverse transformation (shading spaces, RiTransformPoints) cannot be computed \
+            (the seed's Transform).",
+        wrong: "WorldBegin\nConcatTransform [1 0 0 0 0 1 0 0 0 0 0 0 0 0 0 1]\nWorldEnd\n",
+        right: "WorldBegin\nConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1]\nWorldEnd\n",
+    }
+}
+
+/// Finds a code by its number (`"E0003"`).
+pub fn by_code(code: &str) -> Option<&'static Code> {
+    CODES.iter().copied().find(|c| c.code == code)
+}
+
+/// The page `docs/lint-codes.md`: every code with its explanation and examples, generated from [`CODES`].
+pub fn markdown() -> String {
+    let mut s = String::from(
+        "# `rib lint` diagnostic codes\n\n\
+         <!-- Generated from crates/ri-validate/src/codes.rs by its tests: do not edit. To regenerate, run\n     \
+         UPDATE_LINT_DOCS=1 cargo test -p ri-validate --test codes -->\n\n\
+         Errors (`E`) make `rib lint` exit with status 1; warnings (`W`) do too under `--deny warnings`.\n\
+         Every example below is linted by the tests: the wrong one gives its code, the right one nothing.\n\n\
+         | code | name | severity | title |\n|---|---|---|---|\n",
+    );
+    for c in CODES {
+        s.push_str(&format!(
+            "| [{}](#{}) | `{}` | {} | {} |\n",
+            c.code,
+            c.code.to_ascii_lowercase(),
+            c.name,
+            c.severity.name(),
+            c.title
+        ));
+    }
+    for c in CODES {
+        s.push_str(&format!(
+            "\n## {}\n\n`{}` ({}): **{}**\n\n{}\n\nWrong:\n\n```rib\n{}```\n\nRight:\n\n```rib\n{}```\n",
+            c.code,
+            c.name,
+            c.severity.name(),
+            c.title,
+            c.explanation,
+            c.wrong,
+            c.right
+        ));
+    }
+    s
+}

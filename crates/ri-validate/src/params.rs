@@ -1,0 +1,273 @@
+//! Declarations and parameter values (RIB-FACTS §5.1): Declare's syntax, inline declarations, tokens that are
+//! declared nowhere (against the predeclared tokens of §6.1 and earlier Declares), and values that do not fit
+//! their type.
+
+use crate::codes::{BAD_DECLARATION, UNDECLARED_PARAMETER, VALUE_COUNT, VALUE_TYPE};
+use crate::diagnostic::Diagnostic;
+use rib_ast::{Declaration, Param, ParamList, Span, Type, Value};
+use std::collections::{HashMap, HashSet};
+
+/// RIB-FACTS §6.1: the standard tokens (Aqsis' dictionary, RISpec Table 5.1), `Pz` as `vertex float` (not
+/// Aqsis' `vertex point`, §8 item 13), and the option, attribute, display and hider parameters listed there.
+const PREDECLARED: &[(&str, &str)] = &[
+    ("P", "vertex point"),
+    ("Pz", "vertex float"),
+    ("Pw", "vertex hpoint"),
+    ("N", "varying normal"),
+    ("Ng", "varying normal"),
+    ("Np", "uniform normal"),
+    ("Cs", "varying color"),
+    ("Os", "varying color"),
+    ("s", "varying float"),
+    ("t", "varying float"),
+    ("st", "varying float[2]"),
+    ("width", "varying float"),
+    ("constantwidth", "constant float"),
+    ("Ka", "uniform float"),
+    ("Kd", "uniform float"),
+    ("Ks", "uniform float"),
+    ("Kr", "uniform float"),
+    ("Km", "uniform float"),
+    ("roughness", "uniform float"),
+    ("texturename", "uniform string"),
+    ("specularcolor", "uniform color"),
+    ("intensity", "uniform float"),
+    ("lightcolor", "uniform color"),
+    ("from", "uniform point"),
+    ("to", "uniform point"),
+    ("coneangle", "uniform float"),
+    ("conedeltaangle", "uniform float"),
+    ("beamdistribution", "uniform float"),
+    ("mindistance", "uniform float"),
+    ("maxdistance", "uniform float"),
+    ("distance", "uniform float"),
+    ("background", "uniform color"),
+    ("fov", "uniform float"),
+    // Option "limits".
+    ("gridsize", "uniform integer"),
+    ("texturememory", "uniform integer"),
+    ("eyesplits", "uniform integer"),
+    ("bucketsize", "uniform integer[2]"),
+    ("zthreshold", "uniform color"),
+    // Option "searchpath".
+    ("shader", "uniform string"),
+    ("archive", "uniform string"),
+    ("texture", "uniform string"),
+    ("display", "uniform string"),
+    ("procedural", "uniform string"),
+    ("resource", "uniform string"),
+    // Attribute "displacementbound", "identifier", "trimcurve", "shadow".
+    ("sphere", "uniform float"),
+    ("coordinatesystem", "uniform string"),
+    ("name", "uniform string"),
+    ("shadinggroup", "uniform string"),
+    ("sense", "uniform string"),
+    ("bias0", "uniform float"),
+    ("bias1", "uniform float"),
+    ("bias", "uniform float"),
+    // Display and Hider.
+    ("compression", "uniform string"),
+    ("quality", "uniform integer"),
+    ("quantize", "uniform float[4]"),
+    ("dither", "uniform float"),
+    ("jitter", "uniform integer"),
+    ("depthfilter", "uniform string"),
+];
+
+/// The token dictionary of one stream: the predeclared tokens and every Declare so far (Declare is global:
+/// it is not undone by any End).
+pub struct Dictionary {
+    decls: HashMap<Box<[u8]>, Declaration>,
+    /// Undeclared tokens already reported (W0002 once per token).
+    reported: HashSet<Box<[u8]>>,
+    /// Floats per color: 3 unless ColorSamples changed it.
+    pub ncomps: u32,
+}
+
+impl Default for Dictionary {
+    fn default() -> Self {
+        let decls = PREDECLARED
+            .iter()
+            .map(|(name, decl)| {
+                let d = Declaration::parse_declare(decl.as_bytes()).expect("predeclared token");
+                (Box::from(name.as_bytes()), d)
+            })
+            .collect();
+        Dictionary {
+            decls,
+            reported: HashSet::new(),
+            ncomps: 3,
+        }
+    }
+}
+
+impl Dictionary {
+    /// `Declare "name" "declaration"` (the seed's Declare; RIB-FACTS §5.1 syntax).
+    pub fn declare(&mut self, name: &[u8], decl: &[u8], span: Span, out: &mut Vec<Diagnostic>) {
+        match Declaration::parse_declare(decl) {
+            Ok(d) => {
+                self.decls.insert(Box::from(name), d);
+            }
+            Err(e) => out.push(
+                Diagnostic::new(
+                    &BAD_DECLARATION,
+                    span,
+                    format!(
+                        "Declare \"{}\" \"{}\": {e}",
+                        String::from_utf8_lossy(name),
+                        String::from_utf8_lossy(decl)
+                    ),
+                )
+                .with_help("a declaration is [class] type [[n]], e.g. \"varying float[2]\""),
+            ),
+        }
+    }
+
+    /// Every parameter of one request: its declaration and its value.
+    pub fn check(
+        &mut self,
+        request: &str,
+        params: &ParamList,
+        span: Span,
+        out: &mut Vec<Diagnostic>,
+    ) {
+        for p in params.iter() {
+            if let Some(d) = self.declaration(request, p, span, out) {
+                check_value(request, p, &d, self.ncomps, span, out);
+            }
+        }
+    }
+
+    /// The parameter's declaration: inline, or from the dictionary; None (reported) when there is none.
+    fn declaration(
+        &mut self,
+        request: &str,
+        p: &Param,
+        span: Span,
+        out: &mut Vec<Diagnostic>,
+    ) -> Option<Declaration> {
+        if let Some(d) = p.decl {
+            return Some(d);
+        }
+        let token = p.token.as_bytes();
+        if let Some(d) = self.decls.get(token) {
+            return Some(*d);
+        }
+        // The parser keeps only inline declarations that parse: find out why this one did not.
+        match Declaration::parse_inline(token) {
+            Err(e) => {
+                out.push(
+                    Diagnostic::new(
+                        &BAD_DECLARATION,
+                        span,
+                        format!(
+                            "inline declaration \"{}\" of {request}: {e}",
+                            p.token.to_string_lossy()
+                        ),
+                    )
+                    .with_help("an inline declaration is [class] type [[n]] name, e.g. \"varying float[2] st\""),
+                );
+                None
+            }
+            Ok(Some(d)) => Some(d),
+            Ok(None) => {
+                let name = p.name();
+                if let Some(d) = self.decls.get(name) {
+                    return Some(*d);
+                }
+                if self.reported.insert(Box::from(name)) {
+                    let name = String::from_utf8_lossy(name);
+                    out.push(
+                        Diagnostic::new(
+                            &UNDECLARED_PARAMETER,
+                            span,
+                            format!(
+                                "parameter \"{name}\" of {request} is not declared (not predeclared, no Declare, \
+                                 no inline declaration)"
+                            ),
+                        )
+                        .with_help(format!(
+                            "declare it inline, e.g. \"uniform float {name}\", or with Declare \"{name}\" before \
+                             its first use"
+                        )),
+                    );
+                }
+                None
+            }
+        }
+    }
+}
+
+/// RIB-FACTS §5.1 "Value-type rules" and the types table: integers for integer parameters, strings for
+/// strings, numbers for the rest; and a whole number of elements.
+fn check_value(
+    request: &str,
+    p: &Param,
+    d: &Declaration,
+    ncomps: u32,
+    span: Span,
+    out: &mut Vec<Diagnostic>,
+) {
+    let token = || p.token.to_string_lossy();
+    let found = match &p.value {
+        Value::Int(_) | Value::Ints(_) => "integers",
+        Value::Float(_) | Value::Floats(_) => "real numbers",
+        Value::Str(_) | Value::Strs(_) => "strings",
+    };
+    // `[]` reads as an empty float array and fits every type.
+    let fits = p.value.is_empty()
+        || match d.ty {
+            Type::String => matches!(p.value, Value::Str(_) | Value::Strs(_)),
+            Type::Integer => matches!(p.value, Value::Int(_) | Value::Ints(_)),
+            _ => !matches!(p.value, Value::Str(_) | Value::Strs(_)),
+        };
+    if !fits {
+        let example = match &p.value {
+            Value::Float(f) => format!(" ({f})"),
+            Value::Floats(v) => v
+                .iter()
+                .find(|f| f.fract() != 0.0)
+                .map_or(String::new(), |f| format!(" ({f})")),
+            _ => String::new(),
+        };
+        let (expected, help) = match d.ty {
+            Type::Integer => (
+                "integers",
+                "write whole numbers without a decimal point, or declare the parameter float",
+            ),
+            Type::String => (
+                "strings",
+                "quote the values, or declare the parameter numeric",
+            ),
+            _ => ("numbers", "give numbers, or declare the parameter string"),
+        };
+        out.push(
+            Diagnostic::new(
+                &VALUE_TYPE,
+                span,
+                format!(
+                    "parameter \"{}\" of {request} is {} and needs {expected}, found {found}{example}",
+                    token(),
+                    d
+                ),
+            )
+            .with_help(help),
+        );
+        return;
+    }
+    let per = d.ty.elements(ncomps) * d.size();
+    let n = p.value.len();
+    if per > 1 && !n.is_multiple_of(per as usize) {
+        out.push(
+            Diagnostic::new(
+                &VALUE_COUNT,
+                span,
+                format!(
+                    "parameter \"{}\" of {request} is {d}: its values come in groups of {per}, found {n}",
+                    token()
+                ),
+            )
+            .with_help(format!("give a multiple of {per} values")),
+        );
+    }
+}

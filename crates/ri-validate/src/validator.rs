@@ -1,0 +1,776 @@
+//! The validator: a streaming filter over typed requests. It keeps only what its rules need (the block stack,
+//! live light and object handles, the open motion block, the token dictionary) and learns every request's
+//! modes, block role and flags from `rib_ast::REQUESTS`: no request name is listed here.
+
+use crate::codes::{
+    ELSE_WITHOUT_IF, NESTED_MOTION, NOT_IN_OBJECT, OPTION_IN_WORLD, OUTSIDE_WORLD,
+    OVERLAPPING_BLOCKS, UNCLOSED_BLOCK, UNKNOWN_LIGHT, UNKNOWN_OBJECT, UNKNOWN_REQUEST,
+    UNMATCHED_END, WRONG_BLOCK,
+};
+use crate::diagnostic::{position, Diagnostic};
+use crate::motion::Motion;
+use crate::params::Dictionary;
+use crate::transform;
+use rib_ast::{
+    BlockKind, BlockRole, Handle, Modes, Request, RequestId, RequestSpec, Span, Spanned,
+};
+use rib_lexer::{Item, ParseError};
+use std::collections::HashMap;
+
+/// How to read the stream.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// The stream is a fragment (an archive read by another file): it starts as if inside a world, and light
+    /// and object handles may come from the file that reads it. Switched on by itself when the first request
+    /// that decides (not a comment, not an unscoped request, not one legal both inside and outside a world)
+    /// is legal only inside a world (see `Validator::decide`).
+    pub fragment: bool,
+}
+
+/// One open block.
+#[derive(Debug)]
+struct Open {
+    kind: BlockKind,
+    /// Where its Begin stands.
+    span: Span,
+    begin: &'static str,
+    /// The world a fragment starts in: never reported, never needs closing.
+    implied: bool,
+    /// For If blocks: an Else was seen.
+    else_seen: bool,
+    motion: Option<Box<Motion>>,
+    /// ColorSamples' count when the block opened (FrameEnd restores the options, the seed's FrameBegin).
+    ncomps: u32,
+}
+
+/// A light or object handle as a key. RIB-FACTS §1.7 rule 7 / §8 item 18: `1` and `"1"` are one handle here,
+/// as in Aqsis (it stringifies integer handles) and PRMan (string handles), the two renderers that accept
+/// both forms; telling them apart would flag files those renderers draw as meant.
+fn handle_key(h: &Handle) -> Box<[u8]> {
+    match h {
+        Handle::Int(i) => i.to_string().into_bytes().into_boxed_slice(),
+        Handle::Str(s) => Box::from(s.as_bytes()),
+    }
+}
+
+fn handle_text(h: &Handle) -> String {
+    match h {
+        Handle::Int(i) => i.to_string(),
+        Handle::Str(s) => format!("\"{}\"", s.to_string_lossy()),
+    }
+}
+
+/// Live handles: each with the number of World and Frame blocks open when it was made, so that it dies at the
+/// end of the innermost of them (the seed's FrameEnd and WorldEnd: lights and retained objects are removed).
+#[derive(Default)]
+struct Handles {
+    live: HashMap<Box<[u8]>, (u32, Span)>,
+    /// Handles that died, with where their World or Frame block ended, for the help line.
+    dead: HashMap<Box<[u8]>, Span>,
+}
+
+impl Handles {
+    fn define(&mut self, h: &Handle, level: u32, span: Span) {
+        let k = handle_key(h);
+        self.dead.remove(&k);
+        self.live.insert(k, (level, span));
+    }
+    /// The World or Frame block at `level` ended at `end`.
+    fn end_level(&mut self, level: u32, end: Span) {
+        let dead = &mut self.dead;
+        self.live.retain(|k, (l, _)| {
+            let keep = *l < level;
+            if !keep {
+                dead.insert(k.clone(), end);
+            }
+            keep
+        });
+    }
+}
+
+pub struct Validator {
+    stack: Vec<Open>,
+    /// Whether the stream is read as a fragment (given, or decided by its first deciding request).
+    fragment: bool,
+    /// Whether the fragment question is settled.
+    decided: bool,
+    /// World and Frame blocks open (the implied world of a fragment included).
+    level: u32,
+    /// Open Archive blocks: their contents are recorded, not executed, so modes and handles are not checked.
+    archives: u32,
+    /// The lowest level at which a ReadArchive ran: its file may have made any handle.
+    opaque: Option<u32>,
+    lights: Handles,
+    objects: Handles,
+    dict: Dictionary,
+    /// Blocks an overlap error closed implicitly: their own End, when it comes, is not reported again.
+    overlap_closed: Vec<BlockKind>,
+    /// The table entry of the previous item when it was a request (a parse error right after a request with
+    /// the same entry is about stray tokens after it, not a request that failed).
+    previous: Option<RequestId>,
+}
+
+impl Validator {
+    pub fn new(options: Options) -> Self {
+        let mut v = Validator {
+            stack: Vec::new(),
+            fragment: false,
+            decided: false,
+            level: 0,
+            archives: 0,
+            opaque: None,
+            lights: Handles::default(),
+            objects: Handles::default(),
+            dict: Dictionary::default(),
+            overlap_closed: Vec::new(),
+            previous: None,
+        };
+        if options.fragment {
+            v.enter_fragment();
+        }
+        v
+    }
+
+    /// Whether the stream is read as a fragment.
+    pub fn is_fragment(&self) -> bool {
+        self.fragment
+    }
+
+    fn enter_fragment(&mut self) {
+        self.fragment = true;
+        self.decided = true;
+        self.stack.insert(
+            0,
+            Open {
+                kind: BlockKind::World,
+                span: Span::default(),
+                begin: "WorldBegin",
+                implied: true,
+                else_seen: false,
+                motion: None,
+                ncomps: self.dict.ncomps,
+            },
+        );
+        self.level += 1;
+        // Lights and objects may come from the file that reads this one.
+        self.opaque = Some(0);
+    }
+
+    /// One item of the parser's stream.
+    pub fn item(&mut self, item: &Item, out: &mut Vec<Diagnostic>) {
+        match item {
+            Ok(r) => self.request(r, out),
+            Err(e) => self.parse_error(e, out),
+        }
+    }
+
+    /// A parser diagnostic: reported under E0001/W0001. A Begin or End that could not be read still opens or
+    /// closes its block, so that one bad `FrameBegin 1.0` does not make its FrameEnd an error too.
+    pub fn parse_error(&mut self, e: &ParseError, out: &mut Vec<Diagnostic>) {
+        out.push(Diagnostic::from_parse(e));
+        let after_same = self.previous.is_some() && self.previous == e.request;
+        self.previous = None;
+        if !e.is_error() || after_same {
+            return;
+        }
+        let Some(spec) = e.request.map(RequestId::spec) else {
+            return;
+        };
+        match spec.block {
+            BlockRole::Begin(kind) => {
+                let motion =
+                    (kind == BlockKind::Motion).then(|| Box::new(Motion::begin(e.span, None, out)));
+                self.push(kind, spec, e.span, motion);
+            }
+            BlockRole::End(kind) if self.stack.last().is_some_and(|o| o.kind == kind) => {
+                self.pop(e.span);
+            }
+            _ => {}
+        }
+    }
+
+    /// One request: its diagnostics are appended to `out`. The request itself is never changed.
+    pub fn request(&mut self, r: &Spanned<Request>, out: &mut Vec<Diagnostic>) {
+        let Some(spec) = r.value.spec() else {
+            self.previous = None;
+            self.unknown(r, out);
+            return;
+        };
+        self.previous = Some(spec.id);
+        if spec.id == RequestId::ArchiveRecord {
+            return;
+        }
+        if !self.decided {
+            self.decide(spec);
+        }
+
+        // Inside a motion block (RIB-FACTS §4.4), before anything else.
+        let in_motion = self
+            .stack
+            .last()
+            .is_some_and(|o| o.kind == BlockKind::Motion);
+        if in_motion && spec.block != BlockRole::End(BlockKind::Motion) {
+            let top = self.stack.last_mut().expect("motion block");
+            let m = top.motion.as_mut().expect("motion state");
+            if spec.block == BlockRole::Begin(BlockKind::Motion) {
+                // RIB-FACTS §4.1: motion blocks do not nest.
+                m.break_off();
+                out.push(
+                    Diagnostic::new(
+                        &NESTED_MOTION,
+                        r.span,
+                        "MotionBegin inside a motion block: motion blocks do not nest",
+                    )
+                    .with_label(top.span, "the motion block opened here")
+                    .with_help(format!(
+                        "close the motion block opened at {} first",
+                        position(&top.span)
+                    )),
+                );
+            } else {
+                m.sample(r, spec.motion_ok(), out);
+            }
+        }
+
+        if self.archives == 0 && !spec.modes.is_unscoped() {
+            self.check_modes(spec, r.span, out);
+        }
+        self.check_contents(spec, r, out);
+        self.structure(spec, r, out);
+    }
+
+    /// The stream has ended: blocks still open are reported at their Begin (RIB-FACTS §4.1).
+    pub fn finish(&mut self, out: &mut Vec<Diagnostic>) {
+        for o in self.stack.drain(..) {
+            if o.implied {
+                continue;
+            }
+            let end = end_name(o.kind);
+            out.push(
+                Diagnostic::new(
+                    &UNCLOSED_BLOCK,
+                    o.span,
+                    format!(
+                        "{} at {} is never closed: the stream ends first",
+                        o.begin,
+                        position(&o.span)
+                    ),
+                )
+                .with_help(format!("add {end} before the end of the stream")),
+            );
+        }
+        self.level = 0;
+    }
+
+    fn unknown(&mut self, r: &Spanned<Request>, out: &mut Vec<Diagnostic>) {
+        let name = r.value.name();
+        let text = String::from_utf8_lossy(name);
+        let mut d = Diagnostic::new(
+            &UNKNOWN_REQUEST,
+            r.span,
+            format!(
+                "unknown request `{text}`: it is not in the request table (RISpec `unregistered`)"
+            ),
+        );
+        if let Some(s) = rib_ast::table::suggest(name) {
+            d = d.with_help(format!("did you mean `{s}`?"));
+        } else {
+            d = d.with_help("a string argument without quotes also reads as a request name");
+        }
+        out.push(d);
+    }
+
+    /// Settles whether the stream is a fragment, on the first request whose modes tell a world from the
+    /// outside: an option or FrameBegin says "not a fragment", geometry says "fragment". Comments, unscoped
+    /// requests, requests legal both in and outside a world (attributes, transforms, AttributeBegin...), Ends,
+    /// and anything inside an object definition or an inline archive do not decide.
+    fn decide(&mut self, spec: &RequestSpec) {
+        let m = spec.modes;
+        if m.is_unscoped()
+            || (m.contains(Modes::B) && m.contains(Modes::W))
+            || matches!(spec.block, BlockRole::End(_) | BlockRole::Middle(_))
+            || self.archives > 0
+            || self.stack.iter().any(|o| o.kind == BlockKind::Object)
+        {
+            return;
+        }
+        self.decided = true;
+        if !m.contains(Modes::B) && !m.contains(Modes::F) {
+            self.enter_fragment();
+        }
+    }
+
+    /// The innermost block that has a mode (Resource, If and Archive blocks are transparent), skipping a motion
+    /// block on top; and the innermost Frame, World or Object block. Both as mode bits (`B` at the top level).
+    fn context(&self) -> (Modes, Modes) {
+        let mut inner = None;
+        for o in self.stack.iter().rev() {
+            if let Some(m) = mode_of(o.kind) {
+                if o.kind == BlockKind::Motion && inner.is_none() {
+                    continue;
+                }
+                inner.get_or_insert(m);
+                if matches!(
+                    o.kind,
+                    BlockKind::Frame | BlockKind::World | BlockKind::Object
+                ) {
+                    return (inner.unwrap_or(m), m);
+                }
+            }
+        }
+        (inner.unwrap_or(Modes::B), Modes::B)
+    }
+
+    /// RIB-FACTS §4.3 (the `modes` column) against the whole stack (§4.2: not only the innermost block), §4.5
+    /// (options frozen at WorldBegin) and §4.3 "Forbidden inside ObjectBegin/ObjectEnd". One diagnostic at most.
+    fn check_modes(&self, spec: &RequestSpec, span: Span, out: &mut Vec<Diagnostic>) {
+        // Ends and Middles are checked against the stack by `structure`.
+        if matches!(spec.block, BlockRole::End(_) | BlockRole::Middle(_)) {
+            return;
+        }
+        let (inner, base) = self.context();
+        let m = spec.modes;
+        let name = spec.name;
+        let world = self.stack.iter().any(|o| o.kind == BlockKind::World);
+        if spec.is_option() && world {
+            let w = self
+                .stack
+                .iter()
+                .rfind(|o| o.kind == BlockKind::World)
+                .expect("world");
+            let mut d = Diagnostic::new(
+                &OPTION_IN_WORLD,
+                span,
+                format!("{name} is an option, and options are frozen inside WorldBegin/WorldEnd"),
+            )
+            .with_help(format!("move {name} before WorldBegin"));
+            if !w.implied {
+                d = d.with_label(w.span, "the world begins here");
+            }
+            out.push(d);
+            return;
+        }
+        if base == Modes::OB && !m.contains(Modes::OB) {
+            let o = self
+                .stack
+                .iter()
+                .rfind(|o| o.kind == BlockKind::Object)
+                .expect("object");
+            out.push(
+                Diagnostic::new(
+                    &NOT_IN_OBJECT,
+                    span,
+                    format!(
+                        "{name} may not stand inside an object definition (ObjectBegin/ObjectEnd)"
+                    ),
+                )
+                .with_label(o.span, "the object definition begins here")
+                .with_help(format!(
+                    "move {name} before the ObjectBegin at {}",
+                    position(&o.span)
+                )),
+            );
+            return;
+        }
+        let world_only = !m.contains(Modes::B) && !m.contains(Modes::F);
+        if world_only && (base == Modes::B || base == Modes::F) {
+            let what = if spec.is_primitive() {
+                " (geometry)"
+            } else {
+                ""
+            };
+            out.push(
+                Diagnostic::new(
+                    &OUTSIDE_WORLD,
+                    span,
+                    format!(
+                        "{name}{what} is legal only inside WorldBegin/WorldEnd or ObjectBegin/ObjectEnd, and no \
+                         world or object definition is open"
+                    ),
+                )
+                .with_help(format!("move {name} into the world block, or into an object definition")),
+            );
+            return;
+        }
+        for mode in [base, inner] {
+            if !m.contains(mode) {
+                let here = describe_mode(mode);
+                out.push(
+                    Diagnostic::new(
+                        &WRONG_BLOCK,
+                        span,
+                        format!(
+                            "{name} is not allowed {here}: it is legal only {}",
+                            describe_modes(m)
+                        ),
+                    )
+                    .with_help(format!(
+                        "move {name} out of {}",
+                        here.trim_start_matches("inside ")
+                    ))
+                    .with_label_opt(self.block_span(mode)),
+                );
+                return;
+            }
+        }
+    }
+
+    /// The span of the innermost open block with this mode, for a label.
+    fn block_span(&self, mode: Modes) -> Option<(Span, String)> {
+        self.stack
+            .iter()
+            .rev()
+            .find(|o| mode_of(o.kind) == Some(mode) && !o.implied)
+            .map(|o| (o.span, format!("the {} opened here", o.begin)))
+    }
+
+    /// Rules about a request's own contents: handles, transforms, declarations, parameter values.
+    fn check_contents(
+        &mut self,
+        spec: &RequestSpec,
+        r: &Spanned<Request>,
+        out: &mut Vec<Diagnostic>,
+    ) {
+        match &r.value {
+            Request::LightSource(l) => self.lights.define(&l.handle, self.level, r.span),
+            Request::AreaLightSource(l) => self.lights.define(&l.handle, self.level, r.span),
+            Request::ObjectBegin(o) => self.objects.define(&o.handle, self.level, r.span),
+            Request::Illuminate(i) => self.use_handle(true, &i.light, r.span, out),
+            Request::ObjectInstance(o) => self.use_handle(false, &o.handle, r.span, out),
+            Request::ReadArchive(_) => {
+                self.opaque = Some(self.opaque.map_or(self.level, |l| l.min(self.level)));
+            }
+            Request::Declare(d) => self.dict.declare(&d.name, &d.declaration, r.span, out),
+            Request::ColorSamples(c) if !c.nrgb.is_empty() && c.nrgb.len() % 3 == 0 => {
+                self.dict.ncomps = (c.nrgb.len() / 3) as u32;
+            }
+            _ => transform::check(&r.value, r.span, out),
+        }
+        if let Some(p) = r.value.params() {
+            if !p.is_empty() {
+                self.dict.check(spec.name, p, r.span, out);
+            }
+        }
+    }
+
+    /// Illuminate and ObjectInstance (RIB-FACTS §1.9 `badhandle`; the seed's FrameEnd/WorldEnd).
+    fn use_handle(&self, light: bool, h: &Handle, span: Span, out: &mut Vec<Diagnostic>) {
+        if self.archives > 0 {
+            return;
+        }
+        let (handles, code, request, maker) = if light {
+            (&self.lights, &UNKNOWN_LIGHT, "Illuminate", "LightSource")
+        } else {
+            (
+                &self.objects,
+                &UNKNOWN_OBJECT,
+                "ObjectInstance",
+                "ObjectBegin",
+            )
+        };
+        let k = handle_key(h);
+        if handles.live.contains_key(&k) {
+            return;
+        }
+        let what = if light { "light" } else { "object" };
+        if let Some(end) = handles.dead.get(&k) {
+            out.push(
+                Diagnostic::new(
+                    code,
+                    span,
+                    format!(
+                        "{request} {}: that {what} died at the end of the block that made it",
+                        handle_text(h)
+                    ),
+                )
+                .with_label(*end, format!("the {what} was removed here"))
+                .with_help(format!(
+                    "make the {what} outside that block (before its FrameBegin or WorldBegin), or again in this one"
+                )),
+            );
+        } else if self.opaque.is_none() {
+            out.push(
+                Diagnostic::new(
+                    code,
+                    span,
+                    format!(
+                        "{request} {}: no {maker} has made this {what}",
+                        handle_text(h)
+                    ),
+                )
+                .with_help(format!(
+                    "make it first with {maker}, or use the handle it was given"
+                )),
+            );
+        }
+    }
+
+    /// What the request does to the block stack: RIB-FACTS §4.1 (Begin/End pairs, no overlap).
+    fn structure(
+        &mut self,
+        spec: &'static RequestSpec,
+        r: &Spanned<Request>,
+        out: &mut Vec<Diagnostic>,
+    ) {
+        match spec.block {
+            BlockRole::None => {}
+            BlockRole::Begin(kind) => {
+                let motion = match (&r.value, kind) {
+                    (Request::MotionBegin(m), _) => {
+                        Some(Box::new(Motion::begin(r.span, Some(&m.times), out)))
+                    }
+                    (_, BlockKind::Motion) => Some(Box::new(Motion::begin(r.span, None, out))),
+                    _ => None,
+                };
+                self.push(kind, spec, r.span, motion);
+            }
+            BlockRole::Middle(kind) => self.middle(kind, spec, r.span, out),
+            BlockRole::End(kind) => self.end(kind, spec, r.span, out),
+        }
+    }
+
+    fn push(
+        &mut self,
+        kind: BlockKind,
+        spec: &'static RequestSpec,
+        span: Span,
+        motion: Option<Box<Motion>>,
+    ) {
+        self.overlap_closed.clear();
+        if matches!(kind, BlockKind::World | BlockKind::Frame) {
+            self.level += 1;
+        }
+        if kind == BlockKind::Archive {
+            self.archives += 1;
+        }
+        self.stack.push(Open {
+            kind,
+            span,
+            begin: spec.name,
+            implied: false,
+            else_seen: false,
+            motion,
+            ncomps: self.dict.ncomps,
+        });
+    }
+
+    /// Pops the top block, ended by the request at `end`.
+    fn pop(&mut self, end: Span) -> Option<Open> {
+        let o = self.stack.pop()?;
+        match o.kind {
+            BlockKind::World | BlockKind::Frame => {
+                self.lights.end_level(self.level, end);
+                self.objects.end_level(self.level, end);
+                if self.opaque.is_some_and(|l| l >= self.level) {
+                    self.opaque = None;
+                }
+                self.level -= 1;
+                if o.kind == BlockKind::Frame {
+                    self.dict.ncomps = o.ncomps;
+                }
+            }
+            BlockKind::Archive => self.archives -= 1,
+            _ => {}
+        }
+        Some(o)
+    }
+
+    fn end(&mut self, kind: BlockKind, spec: &RequestSpec, span: Span, out: &mut Vec<Diagnostic>) {
+        let name = spec.name;
+        let Some(depth) = self.stack.iter().rposition(|o| o.kind == kind) else {
+            if let Some(i) = self.overlap_closed.iter().position(|&k| k == kind) {
+                // Already reported by the overlap that closed it.
+                self.overlap_closed.remove(i);
+                return;
+            }
+            let begin = begin_name(kind);
+            out.push(
+                Diagnostic::new(
+                    &UNMATCHED_END,
+                    span,
+                    format!("{name} without an open {begin}"),
+                )
+                .with_help(format!(
+                    "remove this {name}, or add the {begin} it closes before it"
+                )),
+            );
+            return;
+        };
+        if depth + 1 < self.stack.len() {
+            // RIB-FACTS §4.1 / the seed: blocks never overlap.
+            let inner = &self.stack[depth + 1..];
+            let innermost = inner.last().expect("inner block");
+            let outer = &self.stack[depth];
+            let names: Vec<String> = inner
+                .iter()
+                .rev()
+                .map(|o| format!("{} ({})", o.begin, position(&o.span)))
+                .collect();
+            let mut d = Diagnostic::new(
+                &OVERLAPPING_BLOCKS,
+                span,
+                format!(
+                    "{name} closes the {} opened at {} while {} inside it {} still open: blocks may not overlap",
+                    outer.begin,
+                    position(&outer.span),
+                    names.join(", "),
+                    if inner.len() == 1 { "is" } else { "are" }
+                ),
+            )
+            .with_help(format!(
+                "close the {} opened at {} before this {name}",
+                innermost.begin,
+                position(&innermost.span)
+            ));
+            if !outer.implied {
+                d = d.with_label(outer.span, format!("the {} opened here", outer.begin));
+            }
+            for o in inner.iter().rev() {
+                d = d.with_label(o.span, format!("the {} opened here, still open", o.begin));
+            }
+            out.push(d);
+            let closed: Vec<BlockKind> = inner.iter().map(|o| o.kind).collect();
+            while self.stack.len() > depth + 1 {
+                self.pop(span);
+            }
+            self.overlap_closed = closed;
+        }
+        if let Some(o) = self.pop(span) {
+            if let Some(m) = &o.motion {
+                m.end(span, out);
+            }
+        }
+    }
+
+    /// ElseIf and Else: inside an If block, before its Else.
+    fn middle(
+        &mut self,
+        kind: BlockKind,
+        spec: &RequestSpec,
+        span: Span,
+        out: &mut Vec<Diagnostic>,
+    ) {
+        let name = spec.name;
+        let Some(depth) = self.stack.iter().rposition(|o| o.kind == kind) else {
+            out.push(
+                Diagnostic::new(
+                    &ELSE_WITHOUT_IF,
+                    span,
+                    format!("{name} outside an IfBegin/IfEnd block"),
+                )
+                .with_help(format!(
+                    "remove this {name}, or open the block with IfBegin before it"
+                )),
+            );
+            return;
+        };
+        if depth + 1 < self.stack.len() {
+            let innermost = self.stack.last().expect("inner block");
+            let outer = &self.stack[depth];
+            out.push(
+                Diagnostic::new(
+                    &OVERLAPPING_BLOCKS,
+                    span,
+                    format!(
+                        "{name} ends a branch of the IfBegin at {} while the {} at {} inside it is still open",
+                        position(&outer.span),
+                        innermost.begin,
+                        position(&innermost.span)
+                    ),
+                )
+                .with_label(outer.span, "the IfBegin here")
+                .with_label(innermost.span, format!("the {} opened here, still open", innermost.begin))
+                .with_help(format!(
+                    "close the {} opened at {} before this {name}",
+                    innermost.begin,
+                    position(&innermost.span)
+                )),
+            );
+            let closed: Vec<BlockKind> = self.stack[depth + 1..].iter().map(|o| o.kind).collect();
+            while self.stack.len() > depth + 1 {
+                self.pop(span);
+            }
+            self.overlap_closed = closed;
+        }
+        let top = self.stack.last_mut().expect("if block");
+        if top.else_seen {
+            out.push(
+                Diagnostic::new(
+                    &ELSE_WITHOUT_IF,
+                    span,
+                    format!(
+                        "{name} after the Else of the IfBegin at {}",
+                        position(&top.span)
+                    ),
+                )
+                .with_label(top.span, "the IfBegin here")
+                .with_help("an If block has at most one Else, after every ElseIf"),
+            );
+        }
+        if spec.args.is_empty() {
+            top.else_seen = true;
+        }
+    }
+}
+
+/// The mode bit a block puts the stream in; None for the blocks that do not change it (RIB-FACTS §4.1:
+/// Resource scoping is its own mechanism, If blocks are a filter, archives are recorded).
+fn mode_of(kind: BlockKind) -> Option<Modes> {
+    Some(match kind {
+        BlockKind::Frame => Modes::F,
+        BlockKind::World => Modes::W,
+        BlockKind::Attribute => Modes::A,
+        BlockKind::Transform => Modes::T,
+        BlockKind::Solid => Modes::S,
+        BlockKind::Object => Modes::OB,
+        BlockKind::Motion => Modes::M,
+        BlockKind::Archive | BlockKind::Resource | BlockKind::If => return None,
+    })
+}
+
+fn describe_mode(mode: Modes) -> &'static str {
+    MODE_NAMES
+        .iter()
+        .find(|(m, _)| *m == mode)
+        .map_or("here", |(_, text)| text)
+}
+
+const MODE_NAMES: &[(Modes, &str)] = &[
+    (Modes::B, "at the top level"),
+    (Modes::F, "inside a frame block"),
+    (Modes::W, "inside a world block"),
+    (Modes::A, "inside an attribute block"),
+    (Modes::T, "inside a transform block"),
+    (Modes::S, "inside a solid block"),
+    (Modes::OB, "inside an object definition"),
+];
+
+/// "at the top level or inside a frame block".
+fn describe_modes(m: Modes) -> String {
+    let parts: Vec<&str> = MODE_NAMES
+        .iter()
+        .filter(|(b, _)| m.contains(*b))
+        .map(|(_, t)| *t)
+        .collect();
+    match parts.len() {
+        0 => "nowhere".into(),
+        1 => parts[0].into(),
+        n => format!("{} or {}", parts[..n - 1].join(", "), parts[n - 1]),
+    }
+}
+
+/// The request names of a block's Begin and End, from the table.
+fn begin_name(kind: BlockKind) -> &'static str {
+    role_name(BlockRole::Begin(kind))
+}
+
+fn end_name(kind: BlockKind) -> &'static str {
+    role_name(BlockRole::End(kind))
+}
+
+fn role_name(role: BlockRole) -> &'static str {
+    rib_ast::REQUESTS
+        .iter()
+        .find(|s| s.block == role)
+        .map_or("?", |s| s.name)
+}

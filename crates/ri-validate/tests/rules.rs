@@ -1,0 +1,225 @@
+//! Behaviour of the rules beyond the code table's examples: recovery, fragments, handle lifetimes, the whole
+//! block stack. Each case is a tiny RIB stream and the codes it must give, in order.
+
+use ri_validate::{lint_bytes, Options, Validator};
+
+fn codes(src: &str) -> Vec<&'static str> {
+    lint_bytes(src.as_bytes(), Options::default())
+        .iter()
+        .map(|d| d.code.code)
+        .collect()
+}
+
+#[track_caller]
+fn check(src: &str, expected: &[&str]) {
+    let got = lint_bytes(src.as_bytes(), Options::default());
+    let got_codes: Vec<&str> = got.iter().map(|d| d.code.code).collect();
+    assert_eq!(got_codes, expected, "{src}\n{got:#?}");
+}
+
+#[test]
+fn a_file_that_starts_inside_a_world_is_a_fragment() {
+    let src = "AttributeBegin\nSurface \"plastic\"\nSphere 1 -1 1 360\nAttributeEnd\n";
+    check(src, &[]);
+    let mut v = Validator::new(Options::default());
+    let mut out = Vec::new();
+    for item in rib_lexer::parse_bytes(src.as_bytes()) {
+        v.item(&item, &mut out);
+    }
+    assert!(v.is_fragment());
+    // An option first says it is not: the same sphere is then outside any world.
+    check(
+        "Format 64 48 1\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\n",
+        &["E0004"],
+    );
+    // Geometry inside an object definition does not decide.
+    check(
+        "ObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nFormat 64 48 1\nWorldBegin\nObjectInstance 1\nWorldEnd\n",
+        &[],
+    );
+    // Forced fragment mode: an option is then inside the (implied) world.
+    let d = lint_bytes(b"Format 64 48 1\n", Options { fragment: true });
+    assert_eq!(d.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0005"]);
+}
+
+#[test]
+fn the_whole_stack_is_checked() {
+    // Aqsis looks only at the innermost block and lets this through.
+    check(
+        "Format 64 48 1\nTransformBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\nTransformEnd\n",
+        &["E0004"],
+    );
+    // FrameBegin under an AttributeBegin at the top level.
+    check(
+        "Format 64 48 1\nAttributeBegin\nFrameBegin 1\nFrameEnd\nAttributeEnd\n",
+        &["E0003"],
+    );
+    // A light in an attribute block inside an object definition.
+    check(
+        "WorldBegin\nObjectBegin 1\nAttributeBegin\nLightSource \"pointlight\" 2\nAttributeEnd\nObjectEnd\nWorldEnd\n",
+        &["E0006"],
+    );
+    // Options under an AttributeBegin inside a world.
+    check(
+        "WorldBegin\nAttributeBegin\nShutter 0 1\nAttributeEnd\nWorldEnd\n",
+        &["E0005"],
+    );
+    // Resource and If blocks do not change the mode.
+    check(
+        "WorldBegin\nResourceBegin\nIfBegin \"1\"\nSphere 1 -1 1 360\nIfEnd\nResourceEnd\nWorldEnd\n",
+        &[],
+    );
+    // An inline archive is recorded, not executed: its contents are not checked against the stack.
+    check(
+        "ArchiveBegin \"a\"\nSphere 1 -1 1 360\nArchiveEnd\nFormat 64 48 1\n",
+        &[],
+    );
+    check("WorldBegin\nWorldBegin\nWorldEnd\nWorldEnd\n", &["E0003"]);
+}
+
+#[test]
+fn block_errors_are_reported_once() {
+    // Swapped Ends: one overlap, and the TransformEnd it implied is not reported again.
+    check(
+        "WorldBegin\nAttributeBegin\nTransformBegin\nAttributeEnd\nTransformEnd\nWorldEnd\n",
+        &["E0008"],
+    );
+    // A forgotten End: one overlap at the next End of the outer block.
+    check(
+        "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+        &["E0008"],
+    );
+    // Still open at the end: reported at each Begin, outermost first.
+    check("FrameBegin 1\nWorldBegin\n", &["E0009", "E0009"]);
+    check(
+        "WorldBegin\nIfBegin \"1\"\nElse\nElseIf \"2\"\nIfEnd\nWorldEnd\n",
+        &["E0010"],
+    );
+    check(
+        "WorldBegin\nIfBegin \"1\"\nAttributeBegin\nElse\nIfEnd\nWorldEnd\n",
+        &["E0008"],
+    );
+}
+
+#[test]
+fn a_begin_that_fails_to_parse_still_opens_its_block() {
+    check(
+        "FrameBegin 1.0\nWorldBegin\nWorldEnd\nFrameEnd\n",
+        &["E0001"],
+    );
+    // Stray tokens after a complete request: the request is in the stream once.
+    check(
+        "WorldBegin\nAttributeBegin 3\nAttributeEnd\nWorldEnd\n",
+        &["E0001"],
+    );
+    check(
+        "WorldBegin\nMotionBegin [0 1\nMotionEnd\nWorldEnd\n",
+        &["E0001"],
+    );
+}
+
+#[test]
+fn handles() {
+    // `1` and "1" are one handle (Aqsis and PRMan both resolve them alike).
+    check(
+        "WorldBegin\nLightSource \"pointlight\" 1\nIlluminate \"1\" 0\nWorldEnd\n",
+        &[],
+    );
+    // Lights die at the end of their world; objects at the end of their frame.
+    check(
+        "WorldBegin\nLightSource \"pointlight\" 1\nWorldEnd\nWorldBegin\nIlluminate 1 1\nWorldEnd\n",
+        &["E0011"],
+    );
+    check(
+        "WorldBegin\nObjectBegin \"o\"\nSphere 1 -1 1 360\nObjectEnd\nWorldEnd\nWorldBegin\nObjectInstance \"o\"\nWorldEnd\n",
+        &["E0012"],
+    );
+    // Handles made outside every frame live on.
+    check(
+        "LightSource \"ambientlight\" 7\nFrameBegin 1\nWorldBegin\nIlluminate 7 1\nWorldEnd\nFrameEnd\n\
+         FrameBegin 2\nWorldBegin\nIlluminate 7 0\nWorldEnd\nFrameEnd\n",
+        &[],
+    );
+    // A ReadArchive may have made any handle.
+    check(
+        "WorldBegin\nReadArchive \"lights.rib\"\nIlluminate 3 1\nWorldEnd\n",
+        &[],
+    );
+    assert_eq!(codes("WorldBegin\nObjectInstance 2\nWorldEnd\n"), ["E0012"]);
+}
+
+#[test]
+fn motion_blocks() {
+    let ok =
+        "WorldBegin\nMotionBegin [0 1]\nPointsPolygons [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n\
+              PointsPolygons [3] [0 1 2] \"P\" [0 0 1 1 0 1 0 1 1]\nMotionEnd\nWorldEnd\n";
+    check(ok, &[]);
+    // Vertex indices are topology: they may not change between samples.
+    check(
+        &ok.replacen("[0 1 2] \"P\" [0 0 1", "[0 2 1] \"P\" [0 0 1", 1),
+        &["E0018"],
+    );
+    // A parameter with another number of values.
+    check(
+        "WorldBegin\nMotionBegin [0 1]\nSphere 1 -1 1 360 \"Cs\" [1 0 0]\nSphere 2 -2 2 360 \"Cs\" [1 0 0 1 0 0]\nMotionEnd\nWorldEnd\n",
+        &["E0018"],
+    );
+    // Too many requests: reported once, at the first one too many.
+    check(
+        "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nTranslate 2 0 0\nTranslate 3 0 0\nMotionEnd\nWorldEnd\n",
+        &["E0015"],
+    );
+    // Equal times are not increasing.
+    check(
+        "WorldBegin\nMotionBegin [0 0]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+        &["E0016"],
+    );
+    // Camera motion before WorldBegin is legal; geometry in it is not.
+    check(
+        "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldBegin\nWorldEnd\n",
+        &[],
+    );
+    check(
+        "Format 64 48 1\nMotionBegin [0 1]\nSphere 1 -1 1 360\nSphere 2 -2 2 360\nMotionEnd\n",
+        &["E0004", "E0004"],
+    );
+    // Comments do not count as samples.
+    check(
+        "WorldBegin\nMotionBegin [0 1]\n# first\nTranslate 0 0 0\n# second\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
+        &[],
+    );
+}
+
+#[test]
+fn declarations_and_values() {
+    check(
+        "Declare \"n\" \"integer\"\nWorldBegin\nSurface \"s\" \"n\" 2 \"uniform float f\" 2 \"uniform string t\" \"x\"\nWorldEnd\n",
+        &[],
+    );
+    check(
+        "WorldBegin\nSurface \"s\" \"uniform string t\" 2\nWorldEnd\n",
+        &["E0022"],
+    );
+    check(
+        "WorldBegin\nSurface \"s\" \"uniform float f\" \"x\"\nWorldEnd\n",
+        &["E0022"],
+    );
+    check(
+        "WorldBegin\nSurface \"s\" \"uniform flot f\" 1\nWorldEnd\n",
+        &["E0021"],
+    );
+    // Undeclared tokens are reported once each.
+    check(
+        "WorldBegin\nSurface \"s\" \"q\" 1\nSurface \"s\" \"q\" 2\nWorldEnd\n",
+        &["W0002"],
+    );
+    // ColorSamples changes the size of a color.
+    check(
+        "ColorSamples [1 0 0 0 1 0] [1 0 0 1 0 0]\nWorldBegin\nSurface \"s\" \"Cs\" [1 0]\nWorldEnd\n",
+        &[],
+    );
+    check(
+        "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 0 1]\nWorldEnd\n",
+        &["E0023"],
+    );
+}
