@@ -1,8 +1,9 @@
 //! The `rib` command: argument parsing and wiring; the work lives in the library crates (ripgrep style).
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use rib_cli::commands::lint::{Format, LintOptions};
 use rib_cli::{commands, input};
-use std::io;
+use std::io::{self, IsTerminal};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -33,6 +34,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Check files against the rules of RIB: block structure and modes, options after WorldBegin, light and
+    /// object handles, motion blocks, transformation arguments, unknown requests, declarations and parameter
+    /// values. Every diagnostic has a code (see docs/lint-codes.md). Never runs anything the file names.
+    Lint {
+        /// RIB files to check; `-` reads standard input.
+        #[arg(required = true, value_name = "FILE")]
+        files: Vec<String>,
+        /// `human`: reports with source lines on standard error; `json`: one array on standard output.
+        #[arg(long, value_enum, default_value_t = OutputFormat::Human)]
+        format: OutputFormat,
+        /// Stop after N errors.
+        #[arg(long, value_name = "N")]
+        max_errors: Option<usize>,
+        /// `--deny warnings`: warnings count as errors (exit status 1).
+        #[arg(long, value_enum, value_name = "WHAT")]
+        deny: Vec<Deny>,
+        /// Read every file as a fragment (an archive): it starts as if inside WorldBegin. Without this, a
+        /// file is read as a fragment when its first deciding request is legal only inside a world.
+        #[arg(long)]
+        fragment: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum OutputFormat {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Deny {
+    Warnings,
 }
 
 fn main() -> ExitCode {
@@ -50,6 +83,30 @@ fn main() -> ExitCode {
             &mut out,
             &mut err,
         ),
+        Command::Lint {
+            files,
+            format,
+            max_errors,
+            deny,
+            fragment,
+        } => {
+            let opts = LintOptions {
+                format: match format {
+                    OutputFormat::Human => Format::Human,
+                    OutputFormat::Json => Format::Json,
+                },
+                max_errors: *max_errors,
+                deny_warnings: deny.contains(&Deny::Warnings),
+                color: io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none(),
+                fragment: *fragment,
+            };
+            commands::lint::run(
+                files.iter().map(|f| input::open(f)),
+                &opts,
+                &mut out,
+                &mut err,
+            )
+        }
     };
     ExitCode::from(status as u8)
 }

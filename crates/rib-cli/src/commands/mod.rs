@@ -1,4 +1,5 @@
 pub mod json;
+pub mod lint;
 pub mod stats;
 
 use rib_lexer::{ParseError, Severity};

@@ -1,0 +1,498 @@
+//! `rib lint`: the parser's stream through `ri_validate::Validator`, each diagnostic printed as it comes
+//! (nothing is held but the diagnostics of one request). Human output is a miette report with the lines around
+//! each span, re-read from the file; JSON output is one array on `out`.
+
+use crate::input::Input;
+use crate::json::push_str;
+use crate::ExitStatus;
+use ri_validate::{Diagnostic, Options, Severity, Validator};
+use rib_ast::Span;
+use rib_lexer::Parser;
+use std::fmt::{self, Write as _};
+use std::fs::File;
+use std::io::{self, Read, Seek, SeekFrom, Write};
+use std::path::Path;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// miette reports on `err` (with source lines when the file can be re-read).
+    Human,
+    /// One JSON array of diagnostics on `out`.
+    Json,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct LintOptions {
+    pub format: Format,
+    /// Stop after this many errors (over all inputs).
+    pub max_errors: Option<usize>,
+    /// Warnings count as errors for the exit status and `max_errors`.
+    pub deny_warnings: bool,
+    /// Colour in human output.
+    pub color: bool,
+    /// Read every input as a fragment (see `ri_validate::Options`).
+    pub fragment: bool,
+}
+
+impl Default for LintOptions {
+    fn default() -> Self {
+        LintOptions {
+            format: Format::Human,
+            max_errors: None,
+            deny_warnings: false,
+            color: false,
+            fragment: false,
+        }
+    }
+}
+
+/// `rib lint`: exit status 0 with no errors, 1 with errors, 2 when an input could not be opened or output
+/// could not be written. Lint never runs anything the input names (no ReadArchive, no procedurals).
+pub fn run(
+    inputs: impl IntoIterator<Item = io::Result<Input>>,
+    opts: &LintOptions,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> ExitStatus {
+    let mut status = ExitStatus::Clean;
+    let mut printer = Printer::new(opts);
+    let mut counts = Counts::default();
+    let mut files = 0usize;
+    let mut buf = Vec::new();
+    if opts.format == Format::Json && out.write_all(b"[").is_err() {
+        return ExitStatus::Trouble;
+    }
+    'inputs: for inp in inputs {
+        let inp = match inp {
+            Ok(i) => i,
+            Err(e) => {
+                let _ = writeln!(err, "rib: {e}");
+                status = ExitStatus::Trouble;
+                continue;
+            }
+        };
+        files += 1;
+        let mut source = Reread::open(&inp.name);
+        let mut v = Validator::new(Options {
+            fragment: opts.fragment,
+        });
+        let mut parser = Parser::new(inp.reader);
+        let mut done = false;
+        while !done {
+            match parser.next() {
+                Some(item) => v.item(&item, &mut buf),
+                None => {
+                    v.finish(&mut buf);
+                    done = true;
+                }
+            }
+            for d in buf.drain(..) {
+                let counted = counts.add(&d, opts.deny_warnings);
+                if let Err(e) = printer.print(&inp.name, &d, source.as_mut(), out, err) {
+                    if e.kind() != io::ErrorKind::BrokenPipe {
+                        let _ = writeln!(err, "rib: writing output: {e}");
+                        return ExitStatus::Trouble;
+                    }
+                    return status;
+                }
+                if counted && opts.max_errors.is_some_and(|n| counts.errors >= n) {
+                    let _ = writeln!(
+                        err,
+                        "rib lint: stopping after {} error{} (--max-errors)",
+                        counts.errors,
+                        plural(counts.errors)
+                    );
+                    break 'inputs;
+                }
+            }
+        }
+    }
+    if opts.format == Format::Json {
+        let end: &[u8] = if printer.first { b"]\n" } else { b"\n]\n" };
+        if let Err(e) = out.write_all(end).and_then(|_| out.flush()) {
+            if e.kind() != io::ErrorKind::BrokenPipe {
+                let _ = writeln!(err, "rib: writing output: {e}");
+                return ExitStatus::Trouble;
+            }
+        }
+    } else if counts.errors + counts.warnings > 0 {
+        let _ = writeln!(
+            err,
+            "rib lint: {} error{}, {} warning{} in {files} file{}",
+            counts.errors,
+            plural(counts.errors),
+            counts.warnings,
+            plural(counts.warnings),
+            plural(files)
+        );
+    }
+    if counts.errors > 0 {
+        status = status.max(ExitStatus::Errors);
+    }
+    status
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}
+
+#[derive(Default)]
+struct Counts {
+    errors: usize,
+    warnings: usize,
+}
+
+impl Counts {
+    /// Counts one diagnostic; true when it counts as an error.
+    fn add(&mut self, d: &Diagnostic, deny_warnings: bool) -> bool {
+        if d.severity == Severity::Error || deny_warnings {
+            self.errors += 1;
+            true
+        } else {
+            self.warnings += 1;
+            false
+        }
+    }
+}
+
+struct Printer {
+    format: Format,
+    handler: miette::GraphicalReportHandler,
+    first: bool,
+    line: String,
+}
+
+impl Printer {
+    fn new(opts: &LintOptions) -> Self {
+        let theme = if opts.color {
+            miette::GraphicalTheme::unicode()
+        } else {
+            miette::GraphicalTheme::unicode_nocolor()
+        };
+        Printer {
+            format: opts.format,
+            handler: miette::GraphicalReportHandler::new_themed(theme)
+                .with_width(100)
+                .with_links(false),
+            first: true,
+            line: String::new(),
+        }
+    }
+
+    fn print(
+        &mut self,
+        file: &str,
+        d: &Diagnostic,
+        source: Option<&mut Reread>,
+        out: &mut dyn Write,
+        err: &mut dyn Write,
+    ) -> io::Result<()> {
+        self.line.clear();
+        match self.format {
+            Format::Json => {
+                if !self.first {
+                    self.line.push(',');
+                }
+                self.line.push('\n');
+                push_json(&mut self.line, file, d);
+                self.first = false;
+                out.write_all(self.line.as_bytes())
+            }
+            Format::Human => {
+                let excerpt = match source {
+                    Some(s) if d.span.line > 0 => s.excerpt(file, d).ok(),
+                    _ => None,
+                };
+                match excerpt {
+                    Some(x) => {
+                        let report = Report { d, source: &x };
+                        if self.handler.render_report(&mut self.line, &report).is_err() {
+                            self.line.clear();
+                            plain(&mut self.line, file, d);
+                        }
+                    }
+                    None => plain(&mut self.line, file, d),
+                }
+                err.write_all(self.line.as_bytes())
+            }
+        }
+    }
+}
+
+/// `file:line:col: error[E0003]: message` and a help line; a byte offset where there is no line.
+fn plain(s: &mut String, file: &str, d: &Diagnostic) {
+    let level = d.severity.name();
+    let code = d.code.code;
+    let _ = if d.span.line > 0 {
+        writeln!(
+            s,
+            "{file}:{}:{}: {level}[{code}]: {}",
+            d.span.line, d.span.col, d.message
+        )
+    } else {
+        writeln!(
+            s,
+            "{file}: byte {}: {level}[{code}]: {}",
+            d.span.offset, d.message
+        )
+    };
+    for (span, label) in &d.labels {
+        let _ = writeln!(s, "  note: {}: {label}", ri_validate::position(span));
+    }
+    if let Some(h) = &d.help {
+        let _ = writeln!(s, "  help: {h}");
+    }
+}
+
+/// One diagnostic as the JSON object the issue specifies.
+fn push_json(s: &mut String, file: &str, d: &Diagnostic) {
+    s.push_str("{\"file\":");
+    push_str(s, file);
+    let _ = write!(
+        s,
+        ",\"line\":{},\"column\":{},\"offset\":{},\"severity\":\"{}\",\"code\":\"{}\",\"message\":",
+        d.span.line,
+        d.span.col,
+        d.span.offset,
+        d.severity.name(),
+        d.code.code
+    );
+    push_str(s, &d.message);
+    s.push_str(",\"help\":");
+    match &d.help {
+        Some(h) => push_str(s, h),
+        None => s.push_str("null"),
+    }
+    s.push('}');
+}
+
+/// A plain (not gzip) file, opened again to read the lines around a span.
+struct Reread {
+    file: File,
+}
+
+/// Bytes read on each side of a span to find its context lines.
+const WINDOW: u64 = 2048;
+/// Context lines shown before and after a span.
+const CONTEXT: usize = 1;
+
+impl Reread {
+    fn open(name: &str) -> Option<Reread> {
+        if name == "<stdin>" {
+            return None;
+        }
+        let path = Path::new(name);
+        let mut file = File::open(path).ok()?;
+        if !file.metadata().ok()?.is_file() {
+            return None;
+        }
+        let mut magic = [0u8; 2];
+        // A gzip file's offsets are in the inflated stream: it cannot be re-read at an offset.
+        if file.read_exact(&mut magic).is_ok() && magic == [0x1f, 0x8b] {
+            return None;
+        }
+        Some(Reread { file })
+    }
+
+    fn read_at(&mut self, start: u64, len: u64) -> io::Result<Vec<u8>> {
+        self.file.seek(SeekFrom::Start(start))?;
+        let mut data = Vec::new();
+        (&mut self.file).take(len).read_to_end(&mut data)?;
+        Ok(data)
+    }
+
+    /// The lines around one span: (first byte, its 0-based line, end byte).
+    fn range(&mut self, span: &Span) -> io::Result<(u64, usize, u64)> {
+        let line_start = span
+            .offset
+            .saturating_sub(u64::from(span.col.saturating_sub(1)));
+        let back = line_start.min(WINDOW);
+        let chunk = line_start - back;
+        let before = self.read_at(chunk, back)?;
+        // Walk back one line at a time: `before[..pos]` ends with the newline that ends the line above `start`.
+        let (mut start, mut lines_before, mut pos) = (line_start, 0, before.len());
+        while lines_before < CONTEXT && pos > 0 && before[pos - 1] == b'\n' {
+            match before[..pos - 1].iter().rposition(|&b| b == b'\n') {
+                Some(j) => {
+                    start = chunk + j as u64 + 1;
+                    pos = j + 1;
+                }
+                None if chunk == 0 => {
+                    start = 0;
+                    pos = 0;
+                }
+                // A context line longer than the window: show fewer.
+                None => break,
+            }
+            lines_before += 1;
+        }
+        let first_line = (span.line as usize - 1).saturating_sub(lines_before);
+        let shown = span.len.min(WINDOW);
+        let after = self.read_at(span.offset, shown + WINDOW)?;
+        let mut end = span.offset + after.len() as u64;
+        let mut newlines = 0;
+        for (i, &b) in after.iter().enumerate().skip(shown as usize) {
+            if b == b'\n' {
+                newlines += 1;
+                if newlines > CONTEXT {
+                    end = span.offset + i as u64;
+                    break;
+                }
+            }
+        }
+        Ok((start, first_line, end))
+    }
+
+    fn excerpt(&mut self, name: &str, d: &Diagnostic) -> io::Result<Excerpt> {
+        let mut spans: Vec<(Span, Option<String>, bool)> = vec![(d.span, None, true)];
+        spans.extend(
+            d.labels
+                .iter()
+                .filter(|(s, _)| s.line > 0)
+                .map(|(s, l)| (*s, Some(l.clone()), false)),
+        );
+        let mut ranges = Vec::new();
+        for (s, _, _) in &spans {
+            ranges.push(self.range(s)?);
+        }
+        ranges.sort();
+        let mut merged: Vec<(u64, usize, u64)> = Vec::new();
+        for r in ranges {
+            match merged.last_mut() {
+                Some(m) if r.0 <= m.2 => m.2 = m.2.max(r.2),
+                _ => merged.push(r),
+            }
+        }
+        let mut windows = Vec::new();
+        for (start, line, end) in merged {
+            windows.push(Window {
+                start,
+                line,
+                data: self.read_at(start, end - start)?,
+            });
+        }
+        let mut x = Excerpt {
+            name: name.to_string(),
+            windows,
+            labels: Vec::new(),
+        };
+        // A request can span many lines (a mesh): mark only the first line of it.
+        for (s, label, primary) in spans {
+            let len = x.first_line_len(&s);
+            let span = miette::SourceSpan::new((s.offset as usize).into(), len);
+            x.labels.push(if primary {
+                miette::LabeledSpan::new_primary_with_span(label, span)
+            } else {
+                miette::LabeledSpan::new_with_span(label, span)
+            });
+        }
+        Ok(x)
+    }
+}
+
+struct Window {
+    start: u64,
+    /// 0-based line number of its first byte.
+    line: usize,
+    data: Vec<u8>,
+}
+
+/// The lines of a file around the spans of one diagnostic, as a miette source.
+struct Excerpt {
+    name: String,
+    windows: Vec<Window>,
+    labels: Vec<miette::LabeledSpan>,
+}
+
+impl Excerpt {
+    fn window(&self, offset: usize) -> Option<&Window> {
+        self.windows.iter().find(|w| {
+            let s = w.start as usize;
+            offset >= s && offset <= s + w.data.len()
+        })
+    }
+
+    fn first_line_len(&self, s: &Span) -> usize {
+        let Some(w) = self.window(s.offset as usize) else {
+            return 0;
+        };
+        let from = (s.offset - w.start) as usize;
+        let rest = &w.data[from..];
+        let len = rest
+            .iter()
+            .position(|&b| b == b'\n' || b == b'\r')
+            .unwrap_or(rest.len());
+        len.min(s.len as usize)
+            .max(usize::from(s.len > 0 && len == 0))
+    }
+}
+
+impl miette::SourceCode for Excerpt {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let w = self
+            .window(span.offset())
+            .ok_or(miette::MietteError::OutOfBounds)?;
+        let local_off = span.offset() - w.start as usize;
+        let len = span.len().min(w.data.len() - local_off);
+        let local = miette::SourceSpan::new(local_off.into(), len);
+        let c = w.data.as_slice().read_span(&local, before, after)?;
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.clone(),
+            c.data(),
+            miette::SourceSpan::new(
+                (c.span().offset() + w.start as usize).into(),
+                c.span().len(),
+            ),
+            c.line() + w.line,
+            c.column(),
+            c.line_count(),
+        )))
+    }
+}
+
+/// A diagnostic with the excerpt it is shown with.
+struct Report<'a> {
+    d: &'a Diagnostic,
+    source: &'a Excerpt,
+}
+
+impl fmt::Debug for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self.d, f)
+    }
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self.d, f)
+    }
+}
+
+impl std::error::Error for Report<'_> {}
+
+impl miette::Diagnostic for Report<'_> {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        miette::Diagnostic::code(self.d)
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        miette::Diagnostic::severity(self.d)
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        miette::Diagnostic::help(self.d)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        Some(Box::new(self.source.labels.iter().cloned()))
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(self.source)
+    }
+}

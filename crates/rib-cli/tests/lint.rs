@@ -1,0 +1,156 @@
+//! `rib lint` as a user runs it: exit status, the JSON array, the human reports, the flags.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn rib(args: &[&str], stdin: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rib"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+const BAD: &[u8] =
+    b"Format 64 48 1\nWorldBegin\nAttributeBegin\nTransformBegin\nAttributeEnd\nWorldEnd\n";
+
+#[test]
+fn clean_input_exits_0_and_prints_nothing() {
+    let out = rib(
+        &["lint", "-"],
+        b"Format 64 48 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "");
+    assert_eq!(text(&out.stderr), "");
+}
+
+#[test]
+fn json_is_one_array_with_the_fields_of_the_issue() {
+    let out = rib(&["lint", "--format", "json", "-"], BAD);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = v.as_array().unwrap();
+    assert_eq!(a.len(), 1);
+    let d = a[0].as_object().unwrap();
+    let keys: Vec<&str> = d.keys().map(String::as_str).collect();
+    assert_eq!(
+        keys,
+        ["code", "column", "file", "help", "line", "message", "offset", "severity"]
+    );
+    assert_eq!(d["file"], "<stdin>");
+    assert_eq!(d["code"], "E0008");
+    assert_eq!(d["severity"], "error");
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(5), Some(1))
+    );
+    assert_eq!(d["offset"], 56);
+    assert_eq!(
+        d["help"],
+        "close the TransformBegin opened at 4:1 before this AttributeEnd"
+    );
+    // No diagnostics: an empty array.
+    let out = rib(
+        &["lint", "--format", "json", "-"],
+        b"WorldBegin\nWorldEnd\n",
+    );
+    assert_eq!(
+        (out.status.code(), text(&out.stdout)),
+        (Some(0), "[]\n".into())
+    );
+}
+
+#[test]
+fn human_output_shows_the_source_lines_of_a_file() {
+    let dir = std::env::temp_dir().join(format!("rib-lint-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.rib");
+    std::fs::write(&path, BAD).unwrap();
+    let out = rib(&["lint", path.to_str().unwrap()], b"");
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("E0008"), "{err}");
+    assert!(err.contains("bad.rib:5:1]"), "{err}");
+    // The lines around both spans, with their line numbers, and the labels.
+    assert!(err.contains(" 3 │ AttributeBegin"), "{err}");
+    assert!(err.contains(" 5 │ AttributeEnd"), "{err}");
+    assert!(
+        err.contains("the TransformBegin opened here, still open"),
+        "{err}"
+    );
+    assert!(
+        err.contains("help: close the TransformBegin opened at 4:1 before this AttributeEnd"),
+        "{err}"
+    );
+    assert!(
+        err.ends_with("rib lint: 1 error, 0 warnings in 1 file\n"),
+        "{err}"
+    );
+}
+
+#[test]
+fn standard_input_gets_plain_lines() {
+    let out = rib(&["lint", "-"], BAD);
+    assert_eq!(
+        text(&out.stderr),
+        "<stdin>:5:1: error[E0008]: AttributeEnd closes the AttributeBegin opened at 3:1 while TransformBegin \
+         (4:1) inside it is still open: blocks may not overlap\n  \
+         note: 3:1: the AttributeBegin opened here\n  \
+         note: 4:1: the TransformBegin opened here, still open\n  \
+         help: close the TransformBegin opened at 4:1 before this AttributeEnd\n\
+         rib lint: 1 error, 0 warnings in 1 file\n"
+    );
+}
+
+#[test]
+fn max_errors_stops_early() {
+    let src = b"WorldBegin\nFoo\nBar\nBaz\nWorldEnd\n";
+    let out = rib(&["lint", "--format", "json", "--max-errors", "2", "-"], src);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 2);
+    assert!(text(&out.stderr).contains("stopping after 2 errors"));
+}
+
+#[test]
+fn deny_warnings_makes_warnings_fail() {
+    let src = b"WorldBegin\nSurface \"s\" \"frequency\" 4\nWorldEnd\n";
+    let out = rib(&["lint", "-"], src);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(text(&out.stderr).contains("warning[W0002]"));
+    let out = rib(&["lint", "--deny", "warnings", "-"], src);
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn a_missing_file_exits_2_and_the_others_are_still_linted() {
+    let out = rib(
+        &["lint", "--format", "json", "/nonexistent/x.rib", "-"],
+        b"Foo\n",
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("/nonexistent/x.rib"));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v[0]["code"], "E0002");
+    // A usage error is 2 too (clap).
+    assert_eq!(
+        rib(&["lint", "--format", "xml", "-"], b"").status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn fragment_flag() {
+    let out = rib(&["lint", "--fragment", "-"], b"Format 64 48 1\n");
+    assert!(text(&out.stderr).contains("error[E0005]"));
+}
