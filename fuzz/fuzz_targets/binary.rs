@@ -71,13 +71,11 @@ fn truncation(e: &BinError) -> bool {
     )
 }
 
-/// Whether `part` (with `eof = false`) is the too-long error that `whole` (with `eof = true`, a string or float
-/// array whose declared length is over `MAX_TOKEN_BYTES` and past the end of the input) reports as past the
-/// end instead. rib-binary checks the end of the input first at eof, so the error name (stringtoobig or
-/// protocolbotch) and where decoding resumes (after the length field, or at the end) depend on whether the
-/// caller knows it is at the end (found by this target: `b"\xcb\xcd\x06\x06\x06\x00"`). The parser is not
-/// affected: it only ever decodes such a token with `eof = false`. Set to `false` to flag it again.
-const ACCEPT_PAST_END_OVER_TOO_LONG: bool = true;
+/// Whether `part` (with `eof = false`) is the too-long error that `whole` (with `eof = true`) reports as past
+/// the end instead. This target found rib-binary checking the end of the input before the size limit at eof
+/// (`b"\xcb\xcd\x06\x06\x06\x00"`); the decoder now checks the limit first, so the exception is off and
+/// stays here only to document the case.
+const ACCEPT_PAST_END_OVER_TOO_LONG: bool = false;
 
 fn past_end_over_too_long(part: &Decoded, whole: &Decoded, pos: usize) -> bool {
     let (

@@ -235,7 +235,10 @@ pub fn decode(buf: &[u8], pos: usize, eof: bool) -> Decoded<'_> {
             let len = be_unsigned(body!(1 + n));
             let header = 1 + n;
             let left = (avail - header) as u64;
-            if eof && len > left {
+            // The size limit first, so that the verdict does not depend on how much input has arrived.
+            if len > MAX_TOKEN_BYTES {
+                err(BinError::StringTooLong { len }, header)
+            } else if eof && len > left {
                 err(
                     BinError::StringPastEnd {
                         len,
@@ -243,8 +246,6 @@ pub fn decode(buf: &[u8], pos: usize, eof: bool) -> Decoded<'_> {
                     },
                     avail,
                 )
-            } else if len > MAX_TOKEN_BYTES {
-                err(BinError::StringTooLong { len }, header)
             } else if len > left {
                 Decoded::NeedMore
             } else {
@@ -260,7 +261,9 @@ pub fn decode(buf: &[u8], pos: usize, eof: bool) -> Decoded<'_> {
             let header = 1 + n;
             let left = (avail - header) as u64;
             let bytes = count * 4;
-            if eof && bytes > left {
+            if bytes > MAX_TOKEN_BYTES {
+                err(BinError::FloatArrayTooLong { count }, header)
+            } else if eof && bytes > left {
                 err(
                     BinError::FloatArrayPastEnd {
                         count,
@@ -268,8 +271,6 @@ pub fn decode(buf: &[u8], pos: usize, eof: bool) -> Decoded<'_> {
                     },
                     avail,
                 )
-            } else if bytes > MAX_TOKEN_BYTES {
-                err(BinError::FloatArrayTooLong { count }, header)
             } else if bytes > left {
                 Decoded::NeedMore
             } else {

@@ -238,13 +238,13 @@ fn long_strings_each_length_width_and_the_15_16_boundary() {
 
 #[test]
 fn huge_string_lengths() {
-    // 4294967295 bytes declared, none present: at eof it runs past the end; either way nothing is buffered.
-    let huge = [0o243, 0xff, 0xff, 0xff, 0xff];
-    let (e, end) = error(&huge, true);
+    // 4096 bytes declared, none present: at eof it runs past the end.
+    let short = [0o243, 0, 0, 0x10, 0];
+    let (e, end) = error(&short, true);
     assert_eq!(
         e,
         BinError::StringPastEnd {
-            len: u64::from(u32::MAX),
+            len: 4096,
             available: 0
         }
     );
@@ -252,8 +252,12 @@ fn huge_string_lengths() {
     assert_eq!(e.rispec_name(), "protocolbotch");
     assert_eq!(
         e.to_string(),
-        "string of 4294967295 bytes runs past the end of the input (0 left after its length)"
+        "string of 4096 bytes runs past the end of the input (0 left after its length)"
     );
+    // 4294967295 bytes declared: over MAX_TOKEN_BYTES, refused the same way with or without eof (the
+    // verdict must not depend on how much input has arrived; found by the binary fuzz target).
+    let huge = [0o243, 0xff, 0xff, 0xff, 0xff];
+    assert_eq!(error(&huge, true), error(&huge, false));
     // Without eof, over MAX_TOKEN_BYTES: refused at once rather than NeedMore.
     let (e, end) = error(&huge, false);
     assert_eq!(
@@ -370,20 +374,22 @@ fn float_arrays_each_count_width() {
 
 #[test]
 fn huge_float_array_counts() {
-    let huge = [0o313, 0xff, 0xff, 0xff, 0xff];
-    let (e, end) = error(&huge, true);
+    let short = [0o313, 0, 0, 0x10, 0];
+    let (e, end) = error(&short, true);
     assert_eq!(
         e,
         BinError::FloatArrayPastEnd {
-            count: u64::from(u32::MAX),
+            count: 4096,
             available: 0
         }
     );
     assert_eq!(end, 5);
     assert_eq!(
         e.to_string(),
-        "float array of 4294967295 values runs past the end of the input (0 bytes left after its count)"
+        "float array of 4096 values runs past the end of the input (0 bytes left after its count)"
     );
+    let huge = [0o313, 0xff, 0xff, 0xff, 0xff];
+    assert_eq!(error(&huge, true), error(&huge, false));
     let (e, end) = error(&huge, false);
     assert_eq!(
         e,
