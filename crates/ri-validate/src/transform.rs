@@ -78,12 +78,21 @@ fn singular(name: &str, m: &[f32; 16], span: Span, out: &mut Vec<Diagnostic>) {
                 &SINGULAR_MATRIX,
                 span,
                 format!(
-                    "{name} with a singular matrix (determinant {:e}): it has no inverse",
-                    det4(&m)
+                    "{name} with a singular matrix (determinant {}): it has no inverse",
+                    short(det4(&m))
                 ),
             )
             .with_help("check the matrix: a zero row or column, or rows that depend on each other"),
         );
+    }
+}
+
+/// A determinant as a message shows it: `0`, `-1.000003`, `2.500e-9`.
+fn short(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{}", (x * 1e6).round() / 1e6)
+    } else {
+        format!("{x:.3e}")
     }
 }
 

@@ -479,8 +479,9 @@ impl Validator {
                     code,
                     span,
                     format!(
-                        "{request} {}: that {what} died at the end of the block that made it",
-                        handle_text(h)
+                        "{request} {}: that {what} was removed at the end of the block that made it ({})",
+                        handle_text(h),
+                        position(end)
                     ),
                 )
                 .with_label(*end, format!("the {what} was removed here"))
