@@ -56,7 +56,8 @@ impl Motion {
         }
     }
 
-    /// A nested MotionBegin (reported by the caller) makes this block's counts meaningless.
+    /// A nested MotionBegin or a sample that could not be read (reported by the caller) makes this block's
+    /// counts meaningless.
     pub fn break_off(&mut self) {
         self.broken = true;
     }

@@ -173,6 +173,10 @@ impl Validator {
         if !e.is_error() || after_same {
             return;
         }
+        // A sample that could not be read: the block's count and comparisons would only repeat this error.
+        if let Some(m) = self.stack.last_mut().and_then(|o| o.motion.as_mut()) {
+            m.break_off();
+        }
         let Some(spec) = e.request.map(RequestId::spec) else {
             return;
         };
