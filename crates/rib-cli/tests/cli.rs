@@ -1,23 +1,7 @@
 //! The `rib` binary as a user runs it: exit status, standard output and standard error.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn rib(args: &[&str], stdin: &[u8]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rib"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(stdin).unwrap();
-    child.wait_with_output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod common;
+use common::{rib, text};
 
 #[test]
 fn json_reads_standard_input_and_exits_0_when_clean() {

@@ -1,23 +1,7 @@
 //! `rib lint` as a user runs it: exit status, the JSON array, the human reports, the flags.
 
-use std::io::Write;
-use std::process::{Command, Output, Stdio};
-
-fn rib(args: &[&str], stdin: &[u8]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rib"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(stdin).unwrap();
-    child.wait_with_output().unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+mod common;
+use common::{rib, text};
 
 const BAD: &[u8] =
     b"Format 64 48 1\nWorldBegin\nAttributeBegin\nTransformBegin\nAttributeEnd\nWorldEnd\n";

@@ -13,13 +13,8 @@ pub fn run(
     let mut status = ExitStatus::Clean;
     let mut line = String::new();
     for inp in inputs {
-        let inp = match inp {
-            Ok(i) => i,
-            Err(e) => {
-                let _ = writeln!(err, "rib: {e}");
-                status = ExitStatus::Trouble;
-                continue;
-            }
+        let Some(inp) = super::opened(inp, err, &mut status) else {
+            continue;
         };
         for item in Parser::new(inp.reader) {
             match item {

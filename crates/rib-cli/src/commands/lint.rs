@@ -63,13 +63,8 @@ pub fn run(
         return ExitStatus::Trouble;
     }
     'inputs: for inp in inputs {
-        let inp = match inp {
-            Ok(i) => i,
-            Err(e) => {
-                let _ = writeln!(err, "rib: {e}");
-                status = ExitStatus::Trouble;
-                continue;
-            }
+        let Some(inp) = super::opened(inp, err, &mut status) else {
+            continue;
         };
         files += 1;
         let mut source = Reread::open(&inp.name);

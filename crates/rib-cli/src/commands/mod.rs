@@ -2,8 +2,10 @@ pub mod json;
 pub mod lint;
 pub mod stats;
 
+use crate::input::Input;
+use crate::ExitStatus;
 use rib_lexer::{ParseError, Severity};
-use std::io::Write;
+use std::io::{self, Write};
 
 /// `file:line:col: error: message` (a byte offset where there is no line, as in binary input).
 pub fn report(err: &mut dyn Write, file: &str, e: &ParseError) {
@@ -24,4 +26,20 @@ pub fn report(err: &mut dyn Write, file: &str, e: &ParseError) {
             e.span.offset, e.message
         )
     };
+}
+
+/// The opened input, or None after saying why it could not be opened (which makes the exit status 2).
+pub fn opened(
+    inp: io::Result<Input>,
+    err: &mut dyn Write,
+    status: &mut ExitStatus,
+) -> Option<Input> {
+    match inp {
+        Ok(i) => Some(i),
+        Err(e) => {
+            let _ = writeln!(err, "rib: {e}");
+            *status = ExitStatus::Trouble;
+            None
+        }
+    }
 }

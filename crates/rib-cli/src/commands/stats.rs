@@ -96,13 +96,8 @@ pub fn run(
     let mut status = ExitStatus::Clean;
     let mut all = Vec::new();
     for inp in inputs {
-        let inp = match inp {
-            Ok(i) => i,
-            Err(e) => {
-                let _ = writeln!(err, "rib: {e}");
-                status = ExitStatus::Trouble;
-                continue;
-            }
+        let Some(inp) = super::opened(inp, err, &mut status) else {
+            continue;
         };
         let mut st = Stats::new();
         let mut parser = Parser::new(inp.reader);

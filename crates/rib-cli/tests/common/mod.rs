@@ -1,0 +1,21 @@
+//! Running the `rib` binary as a user does.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+/// Runs `rib ARGS` with `stdin` on its standard input.
+pub fn rib(args: &[&str], stdin: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rib"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
