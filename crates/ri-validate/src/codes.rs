@@ -244,6 +244,38 @@ codes! {
         wrong: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0]\nWorldEnd\n",
         right: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0 0]\nWorldEnd\n",
     }
+    PRIMITIVE_VALUE_COUNT = "E0024" "primitive-value-count" Error {
+        title: "Primitive variable with the wrong number of values",
+        explanation: "On a primitive, a parameter needs classcount(primitive, class) × elements(type) × array \
+            size values (RIB-FACTS §5.1 \"Required value count\"): constant 1; uniform one per face, patch or \
+            curve; varying one per corner or parametric vertex; vertex one per control point; facevarying one \
+            per face corner, counted as in §5.2 (PatchMesh and Curves with the current Basis steps, §5.3; color \
+            with the current ColorSamples). Fewer values is an error everywhere; more values is an error here \
+            too: Aqsis only warns, Pixie rejects the primitive, and extra values mean the data was written for \
+            another topology. In a fragment the Basis steps are unknown until a Basis request, and bicubic \
+            PatchMesh and cubic Curves counts are not checked until then (§4.2).",
+        wrong: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0]\nWorldEnd\n",
+        right: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0 0 0 1]\nWorldEnd\n",
+    }
+    TOPOLOGY = "E0025" "topology-mismatch" Error {
+        title: "Positional arrays of a primitive do not agree",
+        explanation: "The positional arrays that describe a primitive's topology must fit together (RIB-FACTS \
+            §5.2): PointsPolygons needs sum(nvertices) vertex indices; PointsGeneralPolygons sum(nloops) loop \
+            counts and sum(nvertices) indices; SubdivisionMesh sum(nvertices) indices and two nargs per tag; \
+            NuPatch nu + uorder u knots and nv + vorder v knots; PatchMesh and Curves vertex counts must fit \
+            the basis (bilinear/linear at least 2 nonperiodic; bicubic/cubic 4 + k × step nonperiodic, k × \
+            step periodic, with the current Basis steps, §5.3).",
+        wrong: "WorldBegin\nPointsPolygons [3 3] [0 1 2 0 2] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
+        right: "WorldBegin\nPointsPolygons [3 3] [0 1 2 0 2 3] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
+    }
+    MISSING_POSITION = "E0026" "missing-position" Error {
+        title: "Primitive without positions",
+        explanation: "Polygon, PointsPolygons, PointsGeneralPolygons, Patch, PatchMesh, NuPatch, Points, \
+            Curves and SubdivisionMesh are made of their vertices: they need \"P\" (or \"Pw\"; or \"Pz\" for \
+            the height fields of Patch and PatchMesh; NuPatch takes no Pz) (RIB-FACTS §5.2).",
+        wrong: "WorldBegin\nPatch \"bilinear\" \"Cs\" [1 0 0 0 1 0 0 0 1 1 1 1]\nWorldEnd\n",
+        right: "WorldBegin\nPatch \"bilinear\" \"Pz\" [0 0 0 1]\nWorldEnd\n",
+    }
     /// The parser's warnings: input read in another implementation's dialect, or a stream end marker.
     PARSE_WARNING = "W0001" "parse-warning" Warning {
         title: "Read in another implementation's dialect",

@@ -17,6 +17,7 @@
 //! `rib_ast::REQUESTS` table (modes, block roles, flags) and the typed request structs.
 
 pub mod codes;
+mod counts;
 pub mod diagnostic;
 mod motion;
 mod params;

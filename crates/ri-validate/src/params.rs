@@ -163,6 +163,21 @@ impl Dictionary {
         }
     }
 
+    /// The parameter's declaration, as [`Dictionary::check`] finds it, without reporting anything.
+    pub fn lookup(&self, p: &Param) -> Option<Declaration> {
+        if let Some(d) = p.decl {
+            return Some(d);
+        }
+        if let Some(d) = self.decls.get(p.token.as_bytes()) {
+            return Some(*d);
+        }
+        match Declaration::parse_inline(p.token.as_bytes()) {
+            Ok(Some(d)) => Some(d),
+            Ok(None) => self.decls.get(p.name()).copied(),
+            Err(_) => None,
+        }
+    }
+
     /// The parameter's declaration: inline, or from the dictionary; None (reported) when there is none.
     fn declaration(
         &mut self,

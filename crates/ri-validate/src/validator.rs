@@ -7,6 +7,7 @@ use crate::codes::{
     OVERLAPPING_BLOCKS, UNCLOSED_BLOCK, UNKNOWN_LIGHT, UNKNOWN_OBJECT, UNKNOWN_REQUEST,
     UNMATCHED_END, WRONG_BLOCK,
 };
+use crate::counts;
 use crate::diagnostic::{position, Diagnostic};
 use crate::motion::Motion;
 use crate::params::Dictionary;
@@ -41,6 +42,8 @@ struct Open {
     motion: Option<Box<Motion>>,
     /// ColorSamples' count when the block opened (FrameEnd restores the options, the seed's FrameBegin).
     ncomps: u32,
+    /// The Basis steps when the block opened (restored at the End of an attribute-saving block).
+    steps: Option<(u32, u32)>,
 }
 
 /// A light or object handle as a key. RIB-FACTS §1.7 rule 7 / §8 item 18: `1` and `"1"` are one handle here,
@@ -103,6 +106,10 @@ pub struct Validator {
     lights: Handles,
     objects: Handles,
     dict: Dictionary,
+    /// The current Basis steps (u, v), RIB-FACTS §5.3; None in a fragment until a Basis request is seen.
+    steps: Option<(u32, u32)>,
+    /// Whether a Basis request was seen (a fragment decided after it keeps its steps).
+    basis_seen: bool,
     /// Blocks an overlap error closed implicitly: their own End, when it comes, is not reported again.
     overlap_closed: Vec<BlockKind>,
     /// The table entry of the previous item when it was a request (a parse error right after a request with
@@ -122,6 +129,8 @@ impl Validator {
             lights: Handles::default(),
             objects: Handles::default(),
             dict: Dictionary::default(),
+            steps: Some((3, 3)),
+            basis_seen: false,
             overlap_closed: Vec::new(),
             previous: None,
         };
@@ -149,9 +158,14 @@ impl Validator {
                 else_seen: false,
                 motion: None,
                 ncomps: self.dict.ncomps,
+                steps: None,
             },
         );
         self.level += 1;
+        // RIB-FACTS §4.2: the Basis steps are unknown in a fragment until a Basis request.
+        if !self.basis_seen {
+            self.steps = None;
+        }
         // Lights and objects may come from the file that reads this one.
         self.opaque = Some(0);
     }
@@ -448,12 +462,25 @@ impl Validator {
             Request::ColorSamples(c) if !c.nrgb.is_empty() && c.nrgb.len() % 3 == 0 => {
                 self.dict.ncomps = (c.nrgb.len() / 3) as u32;
             }
+            // RIB-FACTS §5.3: the steps are given with the basis; a step that is not positive is unknown.
+            Request::Basis(b) => {
+                self.basis_seen = true;
+                self.steps =
+                    (b.ustep > 0 && b.vstep > 0).then_some((b.ustep as u32, b.vstep as u32));
+            }
             _ => transform::check(&r.value, r.span, out),
         }
         if let Some(p) = r.value.params() {
             if !p.is_empty() {
                 self.dict.check(spec.name, p, r.span, out);
             }
+        }
+        if spec.is_primitive() {
+            let state = counts::State {
+                dict: &self.dict,
+                steps: self.steps,
+            };
+            counts::check(&r.value, spec.name, r.span, &state, out);
         }
     }
 
@@ -556,6 +583,7 @@ impl Validator {
             else_seen: false,
             motion,
             ncomps: self.dict.ncomps,
+            steps: self.steps,
         });
     }
 
@@ -576,6 +604,19 @@ impl Validator {
             }
             BlockKind::Archive => self.archives -= 1,
             _ => {}
+        }
+        // RIB-FACTS §4.5: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
+        // attributes, Basis among them; Transform, Motion, If and Resource blocks do not.
+        if matches!(
+            o.kind,
+            BlockKind::Attribute
+                | BlockKind::World
+                | BlockKind::Frame
+                | BlockKind::Solid
+                | BlockKind::Object
+                | BlockKind::Archive
+        ) {
+            self.steps = o.steps;
         }
         Some(o)
     }

@@ -159,9 +159,14 @@ fn motion_blocks() {
         &ok.replacen("[0 1 2] \"P\" [0 0 1", "[0 2 1] \"P\" [0 0 1", 1),
         &["E0018"],
     );
-    // A parameter with another number of values.
+    // A parameter with another number of values (and each sample's count checked on its own: a varying
+    // color on a sphere needs 4 colors).
     check(
         "WorldBegin\nMotionBegin [0 1]\nSphere 1 -1 1 360 \"Cs\" [1 0 0]\nSphere 2 -2 2 360 \"Cs\" [1 0 0 1 0 0]\nMotionEnd\nWorldEnd\n",
+        &["E0024", "E0018", "E0024"],
+    );
+    check(
+        "WorldBegin\nMotionBegin [0 1]\nSurface \"plastic\" \"Kd\" [0.5]\nSurface \"plastic\" \"Kd\" [0.5 0.5]\nMotionEnd\nWorldEnd\n",
         &["E0018"],
     );
     // Too many requests: reported once, at the first one too many.
@@ -221,5 +226,162 @@ fn declarations_and_values() {
     check(
         "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 0 1]\nWorldEnd\n",
         &["E0023"],
+    );
+}
+
+/// Issue 4 rule 5: one right and one wrong case per primitive (RIB-FACTS §5.2), inside a world.
+#[test]
+fn parameter_counts_per_primitive() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        (
+            "Polygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0 0 0 1]",
+            "Polygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0]",
+            &["E0024"],
+        ),
+        (
+            "GeneralPolygon [3 3] \"P\" [0 0 0 3 0 0 0 3 0 1 1 0 2 1 0 1 2 0]",
+            "GeneralPolygon [3 3] \"P\" [0 0 0 3 0 0 0 3 0]",
+            &["E0024"],
+        ),
+        (
+            "PointsPolygons [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0] \"uniform float id\" 1",
+            "PointsPolygons [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0] \"uniform float id\" [1 2]",
+            &["E0024"],
+        ),
+        (
+            "PointsGeneralPolygons [1] [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]",
+            "PointsGeneralPolygons [1] [3] [0 1 2 3] \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]",
+            &["E0025"],
+        ),
+        (
+            "Patch \"bilinear\" \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]",
+            "Patch \"bilinear\" \"P\" [0 0 0 1 0 0 0 1 0]",
+            &["E0024"],
+        ),
+        (
+            "PatchMesh \"bilinear\" 2 \"periodic\" 2 \"nonperiodic\" \"P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"uniform float id\" [1 2]",
+            "PatchMesh \"bilinear\" 2 \"periodic\" 2 \"nonperiodic\" \"P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"uniform float id\" [1]",
+            &["E0024"],
+        ),
+        (
+            "NuPatch 2 2 [0 0 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"varying float s\" [0 1 0 1]",
+            "NuPatch 2 2 [0 0 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"varying float s\" [0 1]",
+            &["E0024"],
+        ),
+        (
+            "Cylinder 1 0 1 360 \"varying float s\" [0 1 0 1]",
+            "Cylinder 1 0 1 360 \"varying float s\" [0 1 0 1 2]",
+            &["E0024"],
+        ),
+        (
+            "Points \"P\" [0 0 0 1 0 0] \"Cs\" [1 0 0 0 1 0]",
+            "Points \"P\" [0 0 0 1 0 0] \"Cs\" [1 0 0]",
+            &["E0024"],
+        ),
+        (
+            "Curves \"linear\" [2] \"periodic\" \"P\" [0 0 0 1 0 0] \"width\" [1 1]",
+            "Curves \"linear\" [2] \"periodic\" \"P\" [0 0 0 1 0 0] \"width\" [1 1 1]",
+            &["E0024"],
+        ),
+        (
+            "SubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0] \"uniform float id\" 1",
+            "SubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0] \"uniform float id\" [1 2]",
+            &["E0024"],
+        ),
+        (
+            "Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] \"varying float s\" [1]",
+            "Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] \"varying float s\" [1 2]",
+            &["E0024"],
+        ),
+        (
+            "Curves \"linear\" [2] \"nonperiodic\" \"P\" [0 0 0 1 0 0]",
+            "Curves \"linear\" [2] \"nonperiodic\" \"width\" [1 1]",
+            &["E0026"],
+        ),
+    ];
+    for (right, wrong, expected) in cases {
+        check(&format!("WorldBegin\n{right}\nWorldEnd\n"), &[]);
+        check(&format!("WorldBegin\n{wrong}\nWorldEnd\n"), expected);
+    }
+}
+
+#[test]
+fn basis_steps_follow_attribute_blocks() {
+    // Catmull-Rom (step 1): a 5-vertex cubic curve has 2 segments and 3 varying values.
+    let curve = "Curves \"cubic\" [5] \"nonperiodic\" \"P\" [0 0 0 1 0 0 2 0 0 3 0 0 4 0 0] \"width\" [1 1 1]";
+    check(
+        &format!("WorldBegin\nBasis \"catmull-rom\" 1 \"catmull-rom\" 1\n{curve}\nWorldEnd\n"),
+        &[],
+    );
+    // TransformBegin does not save the basis; AttributeBegin does.
+    check(
+        &format!(
+            "WorldBegin\nTransformBegin\nBasis \"catmull-rom\" 1 \"catmull-rom\" 1\nTransformEnd\n{curve}\nWorldEnd\n"
+        ),
+        &[],
+    );
+    check(
+        &format!(
+            "WorldBegin\nAttributeBegin\nBasis \"catmull-rom\" 1 \"catmull-rom\" 1\nAttributeEnd\n{curve}\nWorldEnd\n"
+        ),
+        &["E0025"],
+    );
+    // The u step counts the u direction of a PatchMesh: b-spline u, Bezier v.
+    check(
+        "WorldBegin\nBasis \"b-spline\" 1 \"bezier\" 3\nPatchMesh \"bicubic\" 5 \"nonperiodic\" 4 \"nonperiodic\" \
+         \"Pz\" [0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0] \"uniform float id\" [1 2]\nWorldEnd\n",
+        &[],
+    );
+    // FrameEnd and WorldEnd restore it too.
+    check(
+        &format!(
+            "FrameBegin 1\nBasis \"catmull-rom\" 1 \"catmull-rom\" 1\nFrameEnd\nWorldBegin\n{curve}\nWorldEnd\n"
+        ),
+        &["E0025"],
+    );
+}
+
+#[test]
+fn a_fragment_skips_basis_counts_until_a_basis() {
+    let curve = "Curves \"cubic\" [5] \"nonperiodic\" \"P\" [0 0 0 1 0 0 2 0 0 3 0 0 4 0 0] \"width\" [1 1 1]";
+    // Not known in a fragment: the file that reads it may have set any basis.
+    let got = lint_bytes(format!("{curve}\n").as_bytes(), Options::default());
+    assert!(got.is_empty(), "{got:#?}");
+    // Other counts are still checked.
+    let got = lint_bytes(
+        b"Sphere 1 -1 1 360 \"Cs\" [1 0 0]\n",
+        Options { fragment: true },
+    );
+    assert_eq!(
+        got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
+        ["E0024"]
+    );
+    // A Basis in the fragment makes the steps known (Bezier: 5 vertices do not fit).
+    let got = lint_bytes(
+        format!("Basis \"bezier\" 3 \"bezier\" 3\n{curve}\n").as_bytes(),
+        Options { fragment: true },
+    );
+    assert_eq!(
+        got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
+        ["E0025"]
+    );
+    // ... until its attribute block ends.
+    let got = lint_bytes(
+        format!("AttributeBegin\nBasis \"bezier\" 3 \"bezier\" 3\nAttributeEnd\n{curve}\n")
+            .as_bytes(),
+        Options { fragment: true },
+    );
+    assert!(got.is_empty(), "{got:#?}");
+}
+
+#[test]
+fn color_counts_follow_color_samples() {
+    check(
+        "ColorSamples [1 0 0 0 1 0] [1 0 0 1 0 0]\nWorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 1 0 1 0]\nWorldEnd\n",
+        &[],
+    );
+    check(
+        "ColorSamples [1 0 0 0 1 0] [1 0 0 1 0 0]\nWorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 1 0 0 1 0]\nWorldEnd\n",
+        &["E0024"],
     );
 }

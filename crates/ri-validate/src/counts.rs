@@ -1,0 +1,465 @@
+//! Parameter counts of primitives (issue 4, rule 5): the values each parameter needs from its class, its type
+//! and the primitive's topology (RIB-FACTS §5.1 "Required value count", §5.2 class counts, §5.3 basis steps),
+//! the lengths of the positional arrays that describe that topology, and the required position parameter.
+
+use crate::codes::{MISSING_POSITION, PRIMITIVE_VALUE_COUNT, TOPOLOGY};
+use crate::diagnostic::Diagnostic;
+use crate::params::Dictionary;
+use rib_ast::{Class, ParamList, Request, Span};
+
+/// The number of values of each class for one primitive; None: not checked (unknown, or not applicable).
+#[derive(Clone, Copy, Debug, Default)]
+struct Counts {
+    uniform: Option<usize>,
+    varying: Option<usize>,
+    vertex: Option<usize>,
+    facevarying: Option<usize>,
+}
+
+impl Counts {
+    fn all(uniform: usize, varying: usize, vertex: usize, facevarying: usize) -> Self {
+        Counts {
+            uniform: Some(uniform),
+            varying: Some(varying),
+            vertex: Some(vertex),
+            facevarying: Some(facevarying),
+        }
+    }
+    fn get(&self, class: Class) -> Option<usize> {
+        match class {
+            Class::Constant => Some(1),
+            Class::Uniform => self.uniform,
+            Class::Varying => self.varying,
+            Class::Vertex => self.vertex,
+            Class::FaceVarying | Class::FaceVertex => self.facevarying,
+        }
+    }
+}
+
+/// What the checks of one primitive need from the validator's state.
+pub struct State<'a> {
+    pub dict: &'a Dictionary,
+    /// The current Basis steps (u, v); None in a fragment until a Basis request is seen (RIB-FACTS §4.2).
+    pub steps: Option<(u32, u32)>,
+}
+
+fn sum(v: &[i32]) -> usize {
+    v.iter().map(|&n| n.max(0) as usize).sum()
+}
+
+fn max_plus_one(v: &[i32]) -> usize {
+    v.iter().map(|&n| n.max(-1) + 1).max().unwrap_or(0) as usize
+}
+
+fn periodic(wrap: &[u8]) -> Option<bool> {
+    match wrap {
+        b"periodic" => Some(true),
+        b"nonperiodic" => Some(false),
+        _ => None,
+    }
+}
+
+struct Ctx<'a, 'o> {
+    request: &'static str,
+    span: Span,
+    out: &'o mut Vec<Diagnostic>,
+    state: &'a State<'a>,
+    /// A topology error was reported: the class counts derived from the arrays are not reliable.
+    broken: bool,
+}
+
+impl Ctx<'_, '_> {
+    fn topology(&mut self, message: String, help: &str) {
+        self.broken = true;
+        self.out
+            .push(Diagnostic::new(&TOPOLOGY, self.span, message).with_help(help.to_string()));
+    }
+
+    /// A positional array whose length is fixed by another.
+    fn length(&mut self, what: &str, found: usize, expected: usize, why: &str) {
+        if found != expected {
+            self.topology(
+                format!(
+                    "{} has {found} {what}, but {why} needs {expected}",
+                    self.request
+                ),
+                "make the positional arrays agree (RIB-FACTS §5.2)",
+            );
+        }
+    }
+
+    /// The values of one parameter, as a number of elements of its type, when it is a whole number.
+    fn elements(&self, params: &ParamList, name: &str) -> Option<usize> {
+        let p = params.get(name)?;
+        let d = self.state.dict.lookup(p)?;
+        let per = (d.ty.elements(self.state.dict.ncomps) * d.size()).max(1) as usize;
+        Some(p.value.len() / per)
+    }
+
+    /// RIB-FACTS §5.2: the primitives that need a position (`P`, `Pw`, or `Pz` where allowed).
+    fn position(&mut self, params: &ParamList, allowed: &[&str]) {
+        if allowed.iter().any(|n| params.get(n).is_some()) {
+            return;
+        }
+        let list = allowed
+            .iter()
+            .map(|n| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(" or ");
+        self.out.push(
+            Diagnostic::new(
+                &MISSING_POSITION,
+                self.span,
+                format!("{} has no position: it needs {list}", self.request),
+            )
+            .with_help(format!("give the vertex positions as {list}")),
+        );
+    }
+
+    /// RIB-FACTS §5.1 "Required value count": classcount × elements(type) × array size, for every parameter.
+    fn values(&mut self, params: &ParamList, counts: Counts) {
+        let ncomps = self.state.dict.ncomps;
+        for p in params.iter() {
+            let Some(d) = self.state.dict.lookup(p) else {
+                continue;
+            };
+            let Some(count) = counts.get(d.class) else {
+                continue;
+            };
+            let per = (d.ty.elements(ncomps) * d.size()).max(1) as usize;
+            let n = p.value.len();
+            // A count that is not a whole number of elements is E0023's.
+            if !n.is_multiple_of(per) {
+                continue;
+            }
+            let expected = count * per;
+            if n != expected {
+                let more = if n > expected { "more" } else { "fewer" };
+                self.out.push(
+                    Diagnostic::new(
+                        &PRIMITIVE_VALUE_COUNT,
+                        self.span,
+                        format!(
+                            "parameter \"{}\" of {} is {d}: it needs {count} × {per} = {expected} values here, \
+                             found {n} ({more})",
+                            p.token.to_string_lossy(),
+                            self.request
+                        ),
+                    )
+                    .with_help(format!(
+                        "a {} parameter of this {} has {count} element{} (RIB-FACTS §5.2)",
+                        d.class.name(),
+                        self.request,
+                        if count == 1 { "" } else { "s" }
+                    )),
+                );
+            }
+        }
+    }
+}
+
+/// Number of patches along one direction of a PatchMesh, or None (reported) when the vertex count does not fit.
+/// RIB-FACTS §5.2 "PatchMesh details", with the steps of §5.3.
+fn patches(cubic: bool, n: usize, per: bool, step: Option<u32>) -> Result<Option<usize>, String> {
+    if !cubic {
+        return match (per, n) {
+            (false, n) if n < 2 => Err("at least 2 (bilinear, nonperiodic)".into()),
+            (false, n) => Ok(Some(n - 1)),
+            (true, n) if n < 1 => Err("at least 1 (bilinear, periodic)".into()),
+            (true, n) => Ok(Some(n)),
+        };
+    }
+    let Some(step) = step.map(|s| s as usize) else {
+        return Ok(None);
+    };
+    if per {
+        if n == 0 || !n.is_multiple_of(step) {
+            return Err(format!(
+                "a positive multiple of the basis step {step} (bicubic, periodic)"
+            ));
+        }
+        Ok(Some(n / step))
+    } else {
+        if n < 4 || !(n - 4).is_multiple_of(step) {
+            return Err(format!(
+                "4 + a multiple of the basis step {step} (bicubic, nonperiodic)"
+            ));
+        }
+        Ok(Some((n - 4) / step + 1))
+    }
+}
+
+/// Segments of one curve (RIB-FACTS §5.2 "Curves details"), or Err with what the vertex count must be.
+fn segments(cubic: bool, n: usize, per: bool, step: Option<u32>) -> Result<Option<usize>, String> {
+    match (cubic, per) {
+        (false, false) if n < 2 => Err("at least 2 (linear, nonperiodic)".into()),
+        (false, false) => Ok(Some(n - 1)),
+        (false, true) if n < 1 => Err("at least 1 (linear, periodic)".into()),
+        (false, true) => Ok(Some(n)),
+        (true, _) => {
+            let Some(step) = step.map(|s| s as usize) else {
+                return Ok(None);
+            };
+            if per {
+                if n == 0 || !n.is_multiple_of(step) {
+                    return Err(format!(
+                        "a positive multiple of the v step {step} (cubic, periodic)"
+                    ));
+                }
+                Ok(Some(n / step))
+            } else {
+                if n < 4 || !(n - 4).is_multiple_of(step) {
+                    return Err(format!(
+                        "4 + a multiple of the v step {step} (cubic, nonperiodic)"
+                    ));
+                }
+                Ok(Some((n - 4) / step + 1))
+            }
+        }
+    }
+}
+
+/// Checks one request; nothing for requests that are not primitives with class counts.
+pub fn check(
+    request: &Request,
+    name: &'static str,
+    span: Span,
+    state: &State,
+    out: &mut Vec<Diagnostic>,
+) {
+    let mut c = Ctx {
+        request: name,
+        span,
+        out,
+        state,
+        broken: false,
+    };
+    let (params, counts) = match request {
+        // §5.2 Polygon: n = len(P)/3 or len(Pw)/4.
+        Request::Polygon(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let Some(n) = c
+                .elements(&r.params, "P")
+                .or_else(|| c.elements(&r.params, "Pw"))
+            else {
+                return;
+            };
+            (&r.params, Counts::all(1, n, n, n))
+        }
+        // §5.2 GeneralPolygon: Σnverts over all loops.
+        Request::GeneralPolygon(r) => {
+            let n = sum(&r.nvertices);
+            (&r.params, Counts::all(1, n, n, n))
+        }
+        // §5.2 PointsPolygons.
+        Request::PointsPolygons(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let total = sum(&r.nvertices);
+            c.length(
+                "vertex indices",
+                r.vertices.len(),
+                total,
+                "the sum of nvertices",
+            );
+            let m = max_plus_one(&r.vertices);
+            (&r.params, Counts::all(r.nvertices.len(), m, m, total))
+        }
+        // §5.2 PointsGeneralPolygons.
+        Request::PointsGeneralPolygons(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            c.length(
+                "loop vertex counts",
+                r.nvertices.len(),
+                sum(&r.nloops),
+                "the sum of nloops",
+            );
+            let total = sum(&r.nvertices);
+            c.length(
+                "vertex indices",
+                r.vertices.len(),
+                total,
+                "the sum of nvertices",
+            );
+            let m = max_plus_one(&r.vertices);
+            (&r.params, Counts::all(r.nloops.len(), m, m, total))
+        }
+        // §5.2 Patch bilinear / bicubic.
+        Request::Patch(r) => {
+            c.position(&r.params, &["P", "Pw", "Pz"]);
+            let vertex = match r.type_.as_bytes() {
+                b"bilinear" => 4,
+                b"bicubic" => 16,
+                _ => return,
+            };
+            (&r.params, Counts::all(1, 4, vertex, 4))
+        }
+        // §5.2 PatchMesh details, with the current Basis steps (§5.3).
+        Request::PatchMesh(r) => {
+            c.position(&r.params, &["P", "Pw", "Pz"]);
+            let cubic = match r.type_.as_bytes() {
+                b"bilinear" => false,
+                b"bicubic" => true,
+                _ => return,
+            };
+            let (Some(up), Some(vp)) = (periodic(r.uwrap.as_bytes()), periodic(r.vwrap.as_bytes()))
+            else {
+                return;
+            };
+            let (nu, nv) = (r.nu.max(0) as usize, r.nv.max(0) as usize);
+            let steps = state.steps;
+            let fit = |c: &mut Ctx, dir: &str, n: usize, per: bool, step: Option<u32>| match patches(
+                cubic, n, per, step,
+            ) {
+                Ok(p) => p,
+                Err(must) => {
+                    c.topology(
+                        format!(
+                            "PatchMesh has n{dir} = {n} vertices in {dir}, which must be {must}"
+                        ),
+                        "give a vertex count that fits the basis step, or change the Basis",
+                    );
+                    None
+                }
+            };
+            let nup = fit(&mut c, "u", nu, up, steps.map(|s| s.0));
+            let nvp = fit(&mut c, "v", nv, vp, steps.map(|s| s.1));
+            let mut counts = Counts {
+                vertex: Some(nu * nv),
+                ..Counts::default()
+            };
+            if let (Some(nup), Some(nvp)) = (nup, nvp) {
+                counts.uniform = Some(nup * nvp);
+                counts.varying = Some((nup + usize::from(!up)) * (nvp + usize::from(!vp)));
+                counts.facevarying = Some(4 * nup * nvp);
+            }
+            (&r.params, counts)
+        }
+        // §5.2 NuPatch: knots, and (1+n-order) segments per direction.
+        Request::NuPatch(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let (nu, nv) = (r.nu.max(0) as usize, r.nv.max(0) as usize);
+            let (uo, vo) = (r.uorder.max(0) as usize, r.vorder.max(0) as usize);
+            c.length("u knots", r.uknot.len(), nu + uo, "nu + uorder");
+            c.length("v knots", r.vknot.len(), nv + vo, "nv + vorder");
+            let mut counts = Counts {
+                vertex: Some(nu * nv),
+                ..Counts::default()
+            };
+            if nu >= uo && nv >= vo && uo > 0 && vo > 0 {
+                let segs = (1 + nu - uo) * (1 + nv - vo);
+                counts.uniform = Some(segs);
+                counts.varying = Some((2 + nu - uo) * (2 + nv - vo));
+                counts.facevarying = Some(4 * segs);
+            }
+            (&r.params, counts)
+        }
+        // §5.2 quadrics: four parametric corners.
+        Request::Sphere(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Cone(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Cylinder(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Hyperboloid(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Paraboloid(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Disk(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        Request::Torus(r) => (&r.params, Counts::all(1, 4, 4, 4)),
+        // §5.2 Points: npoints = len(P)/3; no facevarying.
+        Request::Points(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let Some(n) = c
+                .elements(&r.params, "P")
+                .or_else(|| c.elements(&r.params, "Pw"))
+            else {
+                return;
+            };
+            (
+                &r.params,
+                Counts {
+                    uniform: Some(1),
+                    varying: Some(n),
+                    vertex: Some(n),
+                    facevarying: None,
+                },
+            )
+        }
+        // §5.2 Curves details: segments with the v step (§5.3).
+        Request::Curves(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let cubic = match r.type_.as_bytes() {
+                b"linear" => false,
+                b"cubic" => true,
+                _ => return,
+            };
+            let Some(per) = periodic(r.wrap.as_bytes()) else {
+                return;
+            };
+            let step = state.steps.map(|s| s.1);
+            let mut varying = Some(0);
+            for (i, &n) in r.nvertices.iter().enumerate() {
+                match segments(cubic, n.max(0) as usize, per, step) {
+                    Ok(Some(s)) => varying = varying.map(|v| v + s + usize::from(!per)),
+                    Ok(None) => varying = None,
+                    Err(must) => {
+                        c.topology(
+                            format!("Curves: curve {i} has {n} vertices, which must be {must}"),
+                            "give a vertex count that fits the basis step, or change the Basis",
+                        );
+                        varying = None;
+                    }
+                }
+            }
+            (
+                &r.params,
+                Counts {
+                    uniform: Some(r.nvertices.len()),
+                    varying,
+                    vertex: Some(sum(&r.nvertices)),
+                    facevarying: None,
+                },
+            )
+        }
+        // §5.2 SubdivisionMesh; tags per RIB-FACTS §5.2 "SubdivisionMesh tags" (two nargs per tag).
+        Request::SubdivisionMesh(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let total = sum(&r.nvertices);
+            c.length(
+                "vertex indices",
+                r.vertices.len(),
+                total,
+                "the sum of nvertices",
+            );
+            if let (Some(tags), Some(nargs)) = (&r.tags, &r.nargs) {
+                c.length("nargs values", nargs.len(), 2 * tags.len(), "2 per tag");
+            }
+            let m = max_plus_one(&r.vertices);
+            (&r.params, Counts::all(r.nvertices.len(), m, m, total))
+        }
+        Request::HierarchicalSubdivisionMesh(r) => {
+            c.position(&r.params, &["P", "Pw"]);
+            let total = sum(&r.nvertices);
+            c.length(
+                "vertex indices",
+                r.vertices.len(),
+                total,
+                "the sum of nvertices",
+            );
+            let m = max_plus_one(&r.vertices);
+            (&r.params, Counts::all(r.nvertices.len(), m, m, total))
+        }
+        // §5.2 Blobby: nleaf (RIB-FACTS §3 Blobby note); no facevarying.
+        Request::Blobby(r) => {
+            let n = r.nleaf.max(0) as usize;
+            (
+                &r.params,
+                Counts {
+                    uniform: Some(1),
+                    varying: Some(n),
+                    vertex: Some(n),
+                    facevarying: None,
+                },
+            )
+        }
+        _ => return,
+    };
+    if !c.broken {
+        c.values(params, counts);
+    }
+}
