@@ -33,9 +33,10 @@ const FLAGGED: &[(&str, &[&str], &str)] = &[
     ),
     (
         "s-cherepanov__ricpp/ricpp2__RibSamples__Archive.rib",
-        &["E0021"],
+        &["E0021", "E0028"],
         "RiCPP's test of parameter tokens with blanks (\"A declaration with blanks\"): the declaration grammar \
-         (RIB-FACTS 5.1, Aqsis) allows one word for the name",
+         (RIB-FACTS 5.1, Aqsis) allows one word for the name; and Resource \"rmarble\" \"attributes\" \
+         \"string operation\" \"load\": the seed's attributes resources have the operations save and restore only",
     ),
     (
         "s-cherepanov__ricpp/ricpp2__RibSamples__rmandecl.rib",

@@ -276,6 +276,54 @@ codes! {
         wrong: "WorldBegin\nPatch \"bilinear\" \"Cs\" [1 0 0 0 1 0 0 0 1 1 1 1]\nWorldEnd\n",
         right: "WorldBegin\nPatch \"bilinear\" \"Pz\" [0 0 0 1]\nWorldEnd\n",
     }
+    UNKNOWN_RESOURCE = "E0027" "unknown-resource" Error {
+        title: "Restore of an unknown attributes resource",
+        explanation: "`Resource handle \"attributes\" \"string operation\" \"restore\"` restores a state that a \
+            `save` with the same handle made, in the current ResourceBegin/ResourceEnd scope or one around it \
+            (the seed's Resources: a resource saved inside a ResourceBegin block ceases to exist at its \
+            ResourceEnd; one saved outside any is global, and is kept here to the end of the stream). Resources \
+            are not scoped by attribute blocks. Only the type \"attributes\" is checked: other types are \
+            renderer-specific. Not checked after a ReadArchive or in a fragment, where the save may be \
+            elsewhere.",
+        wrong: "WorldBegin\nResourceBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\n\
+            ResourceEnd\nResource \"red\" \"attributes\" \"string operation\" \"restore\"\nWorldEnd\n",
+        right: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\nResourceBegin\n\
+            Resource \"red\" \"attributes\" \"string operation\" \"restore\"\nResourceEnd\nWorldEnd\n",
+    }
+    RESOURCE_OPERATION = "E0028" "resource-operation" Error {
+        title: "Attributes resource without a valid operation",
+        explanation: "A Resource of type \"attributes\" must carry the parameter \"string operation\" with the \
+            value \"save\" or \"restore\" (the seed's Resources: \"the parameter list must contain at least the \
+            parameter `string operation`\"). Other resource types are renderer-specific and not checked.",
+        wrong: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"load\"\nWorldEnd\n",
+        right: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\nWorldEnd\n",
+    }
+    RESOURCE_SUBSET = "E0029" "resource-subset" Error {
+        title: "Unknown attributes subset",
+        explanation: "The \"string subset\" of an attributes Resource names the part of the saved state to \
+            restore: \"all\" or one of the seed's subset table (shading, transform, geometrymodification, \
+            geometrydefinition, hiding), or several of them separated by commas (PRMan: \
+            \"shading,transform\"). The seed's prose example \"shading,geometry\" names no subset of its own \
+            table, so \"geometry\" is reported too.",
+        wrong: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\n\
+            Resource \"red\" \"attributes\" \"string operation\" \"restore\" \"string subset\" \"shader\"\nWorldEnd\n",
+        right: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\n\
+            Resource \"red\" \"attributes\" \"string operation\" \"restore\" \"string subset\" \"shading,transform\"\n\
+            WorldEnd\n",
+    }
+    UNKNOWN_COORDINATE_SYSTEM = "E0030" "unknown-coordinate-system" Error {
+        title: "Unknown coordinate system",
+        explanation: "CoordSysTransform names a space that is neither predefined (\"world\", \"camera\", \
+            \"screen\", \"raster\", \"NDC\", \"object\", \"shader\", \"current\") nor marked earlier: by \
+            CoordinateSystem (global: kept to the end of the stream, FrameEnd included) or by \
+            ScopedCoordinateSystem (the seed: kept on a stack popped by AttributeEnd, not by TransformEnd; \
+            here also by the other Ends that restore the attributes). Not checked after a ReadArchive or in a \
+            fragment, where the name may be marked elsewhere.",
+        wrong: "WorldBegin\nAttributeBegin\nScopedCoordinateSystem \"lamp\"\nAttributeEnd\n\
+            CoordSysTransform \"lamp\"\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nCoordinateSystem \"lamp\"\nAttributeEnd\n\
+            CoordSysTransform \"lamp\"\nWorldEnd\n",
+    }
     /// The parser's warnings: input read in another implementation's dialect, or a stream end marker.
     PARSE_WARNING = "W0001" "parse-warning" Warning {
         title: "Read in another implementation's dialect",

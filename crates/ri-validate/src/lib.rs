@@ -1,5 +1,6 @@
 //! A streaming validator of typed RIB requests: it tracks the graphics state its rules need (the block stack,
-//! live light and object handles, the open motion block, the token dictionary) and emits diagnostics with
+//! live light and object handles, the open motion block, the token dictionary, attributes resources and named
+//! coordinate systems) and emits diagnostics with
 //! stable codes (see [`codes::CODES`]), passing the requests on unchanged.
 //!
 //! ```
@@ -20,6 +21,7 @@ pub mod codes;
 mod counts;
 pub mod diagnostic;
 mod motion;
+mod names;
 mod params;
 mod transform;
 mod validator;

@@ -10,6 +10,7 @@ use crate::codes::{
 use crate::counts;
 use crate::diagnostic::{position, Diagnostic};
 use crate::motion::Motion;
+use crate::names::{CoordSystems, Resources};
 use crate::params::Dictionary;
 use crate::transform;
 use rib_ast::{
@@ -44,6 +45,8 @@ struct Open {
     ncomps: u32,
     /// The Basis steps when the block opened (restored at the End of an attribute-saving block).
     steps: Option<(u32, u32)>,
+    /// The depth of the ScopedCoordinateSystem stack when the block opened (restored likewise).
+    coordsys: usize,
 }
 
 /// A light or object handle as a key. RIB-FACTS §1.7 rule 7 / §8 item 18: `1` and `"1"` are one handle here,
@@ -105,6 +108,13 @@ pub struct Validator {
     opaque: Option<u32>,
     lights: Handles,
     objects: Handles,
+    /// Saved attributes resources, scoped by ResourceBegin/ResourceEnd.
+    resources: Resources,
+    /// Names marked by CoordinateSystem and ScopedCoordinateSystem.
+    coordsys: CoordSystems,
+    /// A ReadArchive ran, or the stream is a fragment: resources and coordinate systems (which outlive world
+    /// and frame blocks) may have been made by another file, so unknown names are not reported.
+    names_opaque: bool,
     dict: Dictionary,
     /// The current Basis steps (u, v), RIB-FACTS §5.3; None in a fragment until a Basis request is seen.
     steps: Option<(u32, u32)>,
@@ -128,6 +138,9 @@ impl Validator {
             opaque: None,
             lights: Handles::default(),
             objects: Handles::default(),
+            resources: Resources::default(),
+            coordsys: CoordSystems::default(),
+            names_opaque: false,
             dict: Dictionary::default(),
             steps: Some((3, 3)),
             basis_seen: false,
@@ -159,6 +172,7 @@ impl Validator {
                 motion: None,
                 ncomps: self.dict.ncomps,
                 steps: None,
+                coordsys: 0,
             },
         );
         self.level += 1;
@@ -166,8 +180,9 @@ impl Validator {
         if !self.basis_seen {
             self.steps = None;
         }
-        // Lights and objects may come from the file that reads this one.
+        // Lights and objects (and resources, coordinate systems) may come from the file that reads this one.
         self.opaque = Some(0);
+        self.names_opaque = true;
     }
 
     /// One item of the parser's stream.
@@ -457,6 +472,22 @@ impl Validator {
             Request::ObjectInstance(o) => self.use_handle(false, &o.handle, r.span, out),
             Request::ReadArchive(_) => {
                 self.opaque = Some(self.opaque.map_or(self.level, |l| l.min(self.level)));
+                self.names_opaque = true;
+            }
+            // The seed's Resources (RIB-FACTS §3.4 Resource rows, §4.5): attributes resources.
+            Request::Resource(res) => {
+                self.resources
+                    .request(res, r.span, self.archives == 0, !self.names_opaque, out)
+            }
+            // The seed's CoordinateSystem and ScopedCoordinateSystem (RIB-FACTS §3.4 ScopedCoordinateSystem row).
+            Request::CoordinateSystem(c) if self.archives == 0 => {
+                self.coordsys.define_global(c.space.as_bytes())
+            }
+            Request::ScopedCoordinateSystem(c) if self.archives == 0 => {
+                self.coordsys.define_scoped(c.space.as_bytes())
+            }
+            Request::CoordSysTransform(c) if self.archives == 0 && !self.names_opaque => {
+                self.coordsys.check(&c.space, r.span, out)
             }
             Request::Declare(d) => self.dict.declare(&d.name, &d.declaration, r.span, out),
             Request::ColorSamples(c) if !c.nrgb.is_empty() && c.nrgb.len() % 3 == 0 => {
@@ -575,6 +606,9 @@ impl Validator {
         if kind == BlockKind::Archive {
             self.archives += 1;
         }
+        if kind == BlockKind::Resource {
+            self.resources.push();
+        }
         self.stack.push(Open {
             kind,
             span,
@@ -584,6 +618,7 @@ impl Validator {
             motion,
             ncomps: self.dict.ncomps,
             steps: self.steps,
+            coordsys: self.coordsys.mark(),
         });
     }
 
@@ -603,6 +638,7 @@ impl Validator {
                 }
             }
             BlockKind::Archive => self.archives -= 1,
+            BlockKind::Resource => self.resources.pop(end),
             _ => {}
         }
         // RIB-FACTS §4.5: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
@@ -617,6 +653,7 @@ impl Validator {
                 | BlockKind::Archive
         ) {
             self.steps = o.steps;
+            self.coordsys.truncate(o.coordsys, end);
         }
         Some(o)
     }

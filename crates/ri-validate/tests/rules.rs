@@ -385,3 +385,190 @@ fn color_counts_follow_color_samples() {
         &["E0024"],
     );
 }
+
+const SAVE: &str = "\"attributes\" \"string operation\" \"save\"";
+const RESTORE: &str = "\"attributes\" \"string operation\" \"restore\"";
+
+#[test]
+fn resources_are_scoped_by_resource_blocks() {
+    // The seed's second example: the inner "foo" hides the outer one and ends at ResourceEnd; the outer one
+    // is again in scope after it.
+    check(
+        &format!("WorldBegin\nResource \"foo\" {SAVE}\nResourceBegin\nResource \"foo\" {SAVE}\nResource \"foo\" {RESTORE}\nResourceEnd\nResource \"foo\" {RESTORE}\nWorldEnd\n"),
+        &[],
+    );
+    // Saved inside a ResourceBegin block: gone after its ResourceEnd.
+    let got = lint_bytes(
+        format!("WorldBegin\nResourceBegin\nResource \"a\" {SAVE}\nResourceEnd\nResource \"a\" {RESTORE}\nWorldEnd\n").as_bytes(),
+        Options::default(),
+    );
+    assert_eq!(
+        got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
+        ["E0027"]
+    );
+    assert!(got[0].message.contains("ceased to exist"), "{got:#?}");
+    // Visible in nested scopes; attribute blocks do not scope resources.
+    check(
+        &format!("WorldBegin\nAttributeBegin\nResource \"a\" {SAVE}\nAttributeEnd\nResourceBegin\nResourceBegin\nResource \"a\" {RESTORE}\nResourceEnd\nResourceEnd\nWorldEnd\n"),
+        &[],
+    );
+    // Global resources outlive frames (kept to the end of the stream).
+    check(
+        &format!("Resource \"a\" {SAVE}\nFrameBegin 1\nFrameEnd\nFrameBegin 2\nWorldBegin\nResource \"a\" {RESTORE}\nWorldEnd\nFrameEnd\n"),
+        &[],
+    );
+    // Never saved.
+    check(
+        &format!("WorldBegin\nResource \"b\" {RESTORE}\nWorldEnd\n"),
+        &["E0027"],
+    );
+    // Saving again after the scope ended makes it known again.
+    check(
+        &format!("WorldBegin\nResourceBegin\nResource \"a\" {SAVE}\nResourceEnd\nResource \"a\" {SAVE}\nResource \"a\" {RESTORE}\nWorldEnd\n"),
+        &[],
+    );
+}
+
+#[test]
+fn resource_end_without_begin_is_reported_once() {
+    check("WorldBegin\nResourceEnd\nWorldEnd\n", &["E0007"]);
+}
+
+#[test]
+fn resource_operations_and_subsets() {
+    // Missing operation, unknown operation.
+    check(
+        "WorldBegin\nResource \"a\" \"attributes\"\nWorldEnd\n",
+        &["E0028"],
+    );
+    check(
+        "WorldBegin\nResource \"a\" \"attributes\" \"string operation\" \"load\"\nWorldEnd\n",
+        &["E0028"],
+    );
+    // Subsets: one, "all", a comma-separated list (PRMan); an unknown one, a list with one unknown part.
+    for ok in [
+        "shading",
+        "all",
+        "transform",
+        "geometrymodification,geometrydefinition,hiding",
+        "shading, transform",
+    ] {
+        check(
+            &format!("WorldBegin\nResource \"a\" {SAVE}\nResource \"a\" {RESTORE} \"string subset\" \"{ok}\"\nWorldEnd\n"),
+            &[],
+        );
+    }
+    for bad in ["shader", "shading,geometry", "shading,", ""] {
+        check(
+            &format!("WorldBegin\nResource \"a\" {SAVE}\nResource \"a\" {RESTORE} \"string subset\" \"{bad}\"\nWorldEnd\n"),
+            &["E0029"],
+        );
+    }
+    // A subset in brackets reads the same.
+    check(
+        &format!("WorldBegin\nResource \"a\" {SAVE}\nResource \"a\" {RESTORE} \"string subset\" [\"shading\"]\nWorldEnd\n"),
+        &[],
+    );
+    // Other types are renderer-specific: not checked.
+    check(
+        "WorldBegin\nResource \"a\" \"archive\" \"string operation\" \"load\"\nResource \"b\" \"texture\"\nWorldEnd\n",
+        &[],
+    );
+}
+
+#[test]
+fn resources_from_elsewhere_are_not_reported() {
+    // After a ReadArchive, and in a fragment, the save may be in another file.
+    check(
+        &format!("WorldBegin\nReadArchive \"lib.rib\"\nResource \"a\" {RESTORE}\nWorldEnd\n"),
+        &[],
+    );
+    let got = lint_bytes(
+        format!("Sphere 1 -1 1 360\nResource \"a\" {RESTORE}\n").as_bytes(),
+        Options::default(),
+    );
+    assert!(got.is_empty(), "{got:#?}");
+    // Inside an Archive block requests are recorded: a save there does not count, a restore is not checked.
+    check(
+        &format!("ArchiveBegin \"x\"\nResource \"a\" {SAVE}\nResource \"b\" {RESTORE}\nArchiveEnd\nWorldBegin\nResource \"a\" {RESTORE}\nWorldEnd\n"),
+        &["E0027"],
+    );
+    // The operation is checked everywhere.
+    let got = lint_bytes(
+        b"Resource \"a\" \"attributes\"\n",
+        Options { fragment: true },
+    );
+    assert_eq!(
+        got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
+        ["E0028"]
+    );
+}
+
+#[test]
+fn coordinate_systems() {
+    // Predefined spaces.
+    for space in [
+        "world", "camera", "screen", "raster", "NDC", "object", "shader", "current",
+    ] {
+        check(
+            &format!("WorldBegin\nCoordSysTransform \"{space}\"\nWorldEnd\n"),
+            &[],
+        );
+    }
+    // Names are case-sensitive.
+    check(
+        "WorldBegin\nCoordSysTransform \"World\"\nWorldEnd\n",
+        &["E0030"],
+    );
+    // Never marked.
+    check(
+        "WorldBegin\nCoordSysTransform \"lamp\"\nWorldEnd\n",
+        &["E0030"],
+    );
+    // CoordinateSystem is global: it outlives attribute blocks and frames.
+    check(
+        "FrameBegin 1\nWorldBegin\nAttributeBegin\nCoordinateSystem \"lamp\"\nAttributeEnd\nWorldEnd\nFrameEnd\nFrameBegin 2\nWorldBegin\nCoordSysTransform \"lamp\"\nWorldEnd\nFrameEnd\n",
+        &[],
+    );
+    // ScopedCoordinateSystem ends with its attribute block, not with a transform block.
+    check(
+        "WorldBegin\nAttributeBegin\nTransformBegin\nScopedCoordinateSystem \"lamp\"\nTransformEnd\nCoordSysTransform \"lamp\"\nAttributeBegin\nCoordSysTransform \"lamp\"\nAttributeEnd\nAttributeEnd\nWorldEnd\n",
+        &[],
+    );
+    let got = lint_bytes(
+        b"WorldBegin\nAttributeBegin\nScopedCoordinateSystem \"lamp\"\nAttributeEnd\nCoordSysTransform \"lamp\"\nWorldEnd\n",
+        Options::default(),
+    );
+    assert_eq!(
+        got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
+        ["E0030"]
+    );
+    assert!(got[0].message.contains("ended with the block"), "{got:#?}");
+    // ... and with the other blocks that restore the attributes (here WorldEnd).
+    check(
+        "FrameBegin 1\nWorldBegin\nScopedCoordinateSystem \"lamp\"\nWorldEnd\nCoordSysTransform \"lamp\"\nFrameEnd\n",
+        &["E0030"],
+    );
+    // A scoped name that is also global stays known.
+    check(
+        "WorldBegin\nCoordinateSystem \"lamp\"\nAttributeBegin\nScopedCoordinateSystem \"lamp\"\nAttributeEnd\nCoordSysTransform \"lamp\"\nWorldEnd\n",
+        &[],
+    );
+}
+
+#[test]
+fn coordinate_systems_from_elsewhere_are_not_reported() {
+    check(
+        "WorldBegin\nReadArchive \"lib.rib\"\nCoordSysTransform \"lamp\"\nWorldEnd\n",
+        &[],
+    );
+    let got = lint_bytes(b"CoordSysTransform \"lamp\"\n", Options { fragment: true });
+    assert!(got.is_empty(), "{got:#?}");
+    // A fragment decided by its geometry.
+    check("Sphere 1 -1 1 360\nCoordSysTransform \"lamp\"\n", &[]);
+    // Inside an Archive block: recorded, neither marked nor checked.
+    check(
+        "ArchiveBegin \"x\"\nCoordinateSystem \"a\"\nCoordSysTransform \"b\"\nArchiveEnd\nWorldBegin\nCoordSysTransform \"a\"\nWorldEnd\n",
+        &["E0030"],
+    );
+}
