@@ -158,14 +158,25 @@ impl Ctx<'_, '_> {
     }
 }
 
-/// Number of patches along one direction of a PatchMesh, or None (reported) when the vertex count does not fit.
-/// RIB-FACTS §5.2 "PatchMesh details", with the steps of §5.3.
-fn patches(cubic: bool, n: usize, per: bool, step: Option<u32>) -> Result<Option<usize>, String> {
+/// Spans (patches along one direction of a PatchMesh, or segments of one curve) of `n` vertices, or Err with
+/// what the vertex count must be; None when the basis step is unknown (a fragment). The one rule both share:
+/// RIB-FACTS §5.2 "PatchMesh details" and "Curves details", with the steps of §5.3.
+fn spans(
+    cubic: bool,
+    n: usize,
+    per: bool,
+    step: Option<u32>,
+    kind: Spans,
+) -> Result<Option<usize>, String> {
+    let (linear, cubic_name, step_name) = match kind {
+        Spans::Patches => ("bilinear", "bicubic", "basis step"),
+        Spans::Segments => ("linear", "cubic", "v step"),
+    };
     if !cubic {
         return match (per, n) {
-            (false, n) if n < 2 => Err("at least 2 (bilinear, nonperiodic)".into()),
+            (false, n) if n < 2 => Err(format!("at least 2 ({linear}, nonperiodic)")),
             (false, n) => Ok(Some(n - 1)),
-            (true, n) if n < 1 => Err("at least 1 (bilinear, periodic)".into()),
+            (true, 0) => Err(format!("at least 1 ({linear}, periodic)")),
             (true, n) => Ok(Some(n)),
         };
     }
@@ -175,48 +186,24 @@ fn patches(cubic: bool, n: usize, per: bool, step: Option<u32>) -> Result<Option
     if per {
         if n == 0 || !n.is_multiple_of(step) {
             return Err(format!(
-                "a positive multiple of the basis step {step} (bicubic, periodic)"
+                "a positive multiple of the {step_name} {step} ({cubic_name}, periodic)"
             ));
         }
         Ok(Some(n / step))
     } else {
         if n < 4 || !(n - 4).is_multiple_of(step) {
             return Err(format!(
-                "4 + a multiple of the basis step {step} (bicubic, nonperiodic)"
+                "4 + a multiple of the {step_name} {step} ({cubic_name}, nonperiodic)"
             ));
         }
         Ok(Some((n - 4) / step + 1))
     }
 }
 
-/// Segments of one curve (RIB-FACTS §5.2 "Curves details"), or Err with what the vertex count must be.
-fn segments(cubic: bool, n: usize, per: bool, step: Option<u32>) -> Result<Option<usize>, String> {
-    match (cubic, per) {
-        (false, false) if n < 2 => Err("at least 2 (linear, nonperiodic)".into()),
-        (false, false) => Ok(Some(n - 1)),
-        (false, true) if n < 1 => Err("at least 1 (linear, periodic)".into()),
-        (false, true) => Ok(Some(n)),
-        (true, _) => {
-            let Some(step) = step.map(|s| s as usize) else {
-                return Ok(None);
-            };
-            if per {
-                if n == 0 || !n.is_multiple_of(step) {
-                    return Err(format!(
-                        "a positive multiple of the v step {step} (cubic, periodic)"
-                    ));
-                }
-                Ok(Some(n / step))
-            } else {
-                if n < 4 || !(n - 4).is_multiple_of(step) {
-                    return Err(format!(
-                        "4 + a multiple of the v step {step} (cubic, nonperiodic)"
-                    ));
-                }
-                Ok(Some((n - 4) / step + 1))
-            }
-        }
-    }
+#[derive(Clone, Copy)]
+enum Spans {
+    Patches,
+    Segments,
 }
 
 /// Checks one request; nothing for requests that are not primitives with class counts.
@@ -307,8 +294,12 @@ pub fn check(
             };
             let (nu, nv) = (r.nu.max(0) as usize, r.nv.max(0) as usize);
             let steps = state.steps;
-            let fit = |c: &mut Ctx, dir: &str, n: usize, per: bool, step: Option<u32>| match patches(
-                cubic, n, per, step,
+            let fit = |c: &mut Ctx, dir: &str, n: usize, per: bool, step: Option<u32>| match spans(
+                cubic,
+                n,
+                per,
+                step,
+                Spans::Patches,
             ) {
                 Ok(p) => p,
                 Err(must) => {
@@ -394,7 +385,7 @@ pub fn check(
             let step = state.steps.map(|s| s.1);
             let mut varying = Some(0);
             for (i, &n) in r.nvertices.iter().enumerate() {
-                match segments(cubic, n.max(0) as usize, per, step) {
+                match spans(cubic, n.max(0) as usize, per, step, Spans::Segments) {
                     Ok(Some(s)) => varying = varying.map(|v| v + s + usize::from(!per)),
                     Ok(None) => varying = None,
                     Err(must) => {
