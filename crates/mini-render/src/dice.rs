@@ -136,6 +136,21 @@ pub struct Motion {
     /// Color and Opacity a key (a motion block of them), for a primitive without its own Cs or Os.
     pub cs: Option<Vec<Rgb>>,
     pub os: Option<Vec<Rgb>>,
+    /// The surface shader a key (a motion block of Surface requests, its parameters interpolated); key 0 is
+    /// the attributes' `surface`.
+    pub surfaces: Option<Vec<crate::shaders::Surface>>,
+    /// The atmosphere a key (a motion block of Atmosphere requests); key 0 is the attributes' `atmosphere`.
+    pub atmospheres: Option<Vec<crate::shaders::Volume>>,
+}
+
+impl Motion {
+    /// Whether a grid is shaded again at each key (moving colours or shaders).
+    pub fn shades_keys(&self) -> bool {
+        self.cs.is_some()
+            || self.os.is_some()
+            || self.surfaces.is_some()
+            || self.atmospheres.is_some()
+    }
 }
 
 /// A surface between two deformation keys: positions linearly between them (seed text: values change

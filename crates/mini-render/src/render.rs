@@ -277,14 +277,17 @@ fn bucket(
             xy.push([x, y]);
             z.push(p.z);
         }
-        // Moving Color or Opacity: the grid shaded again (at shutter open) with each key's colours, so a
-        // sample's colour is interpolated at its time (seed text: values change linearly between knots).
-        if let Some(m) = prim
-            .motion
-            .as_ref()
-            .filter(|m| m.cs.is_some() || m.os.is_some())
-        {
+        // Moving Color, Opacity or shader parameters: the grid shaded again (at shutter open) with each key's
+        // colours and shaders, so a sample's colour is interpolated at its time (graphics-state.txt "Motion":
+        // appearance parameters change linearly between knots). Between two keys the shaded colours
+        // interpolate, which is the shader at the interpolated parameters where it is linear in them.
+        if let Some(m) = prim.motion.as_ref().filter(|m| m.shades_keys()) {
             for k in 1..m.times.len() {
+                let surface = m.surfaces.as_ref().map_or(&attrs.surface, |s| &s[k]);
+                let atmosphere = match &m.atmospheres {
+                    Some(v) => Some(&v[k]),
+                    None => attrs.atmosphere.as_ref(),
+                };
                 for i in 0..g.p.len() {
                     let p = g.p[i];
                     let pt = Point {
@@ -294,8 +297,8 @@ fn bucket(
                         cs: m.cs.as_ref().map_or(g.cs[i], |c| c[k]),
                         os: m.os.as_ref().map_or(g.os[i], |c| c[k]),
                     };
-                    let (mut c, mut a) = shaders::shade(&attrs.surface, &pt, &lights);
-                    if let Some(vol) = &attrs.atmosphere {
+                    let (mut c, mut a) = shaders::shade(surface, &pt, &lights);
+                    if let Some(vol) = atmosphere {
                         let depth = (p.z - cam.near) / (cam.far - cam.near);
                         vol.apply(&mut c, &mut a, pt.i, depth);
                     }

@@ -63,6 +63,46 @@ impl Volume {
         })
     }
 
+    /// The volume `w` of the way from `a` to `b` (keys of one Atmosphere in a motion block): see
+    /// `Surface::lerp`; keys of different shaders give `a`.
+    pub fn lerp(a: &Volume, b: &Volume, w: f64) -> Volume {
+        if w == 0.0 {
+            return a.clone();
+        }
+        match (a, b) {
+            (
+                Volume::Fog {
+                    distance: d0,
+                    background: b0,
+                },
+                Volume::Fog {
+                    distance: d1,
+                    background: b1,
+                },
+            ) => Volume::Fog {
+                distance: mix(*d0, *d1, w),
+                background: mix3(*b0, *b1, w),
+            },
+            (
+                Volume::Depthcue {
+                    min: n0,
+                    max: x0,
+                    background: b0,
+                },
+                Volume::Depthcue {
+                    min: n1,
+                    max: x1,
+                    background: b1,
+                },
+            ) => Volume::Depthcue {
+                min: mix(*n0, *n1, w),
+                max: mix(*x0, *x1, w),
+                background: mix3(*b0, *b1, w),
+            },
+            _ => a.clone(),
+        }
+    }
+
     /// `i`: the incident vector (eye to point); `depth`: the normalised depth (z − near)/(far − near).
     pub fn apply(&self, ci: &mut Rgb, oi: &mut Rgb, i: V3, depth: f64) {
         match *self {
@@ -131,10 +171,76 @@ impl Surface {
         })
     }
 
+    /// The surface `w` of the way from `a` to `b`, the keys of one Surface in a motion block at w = 0 and 1.
+    /// graphics-state.txt "Motion": shader parameters change linearly between the knots and "only numerical
+    /// values may be interpolated": every parameter kept here is a float or a colour, so all interpolate (the
+    /// only strings, texture names, are ignored: no textures). Keys of different shaders (the caller warns)
+    /// give `a`; w = 0 gives `a` exactly.
+    pub fn lerp(a: &Surface, b: &Surface, w: f64) -> Surface {
+        if w == 0.0 {
+            return a.clone();
+        }
+        match (a, b) {
+            (Surface::Matte { ka: a0, kd: d0 }, Surface::Matte { ka: a1, kd: d1 }) => {
+                Surface::Matte {
+                    ka: mix(*a0, *a1, w),
+                    kd: mix(*d0, *d1, w),
+                }
+            }
+            (
+                Surface::Metal {
+                    ka: a0,
+                    ks: s0,
+                    roughness: r0,
+                },
+                Surface::Metal {
+                    ka: a1,
+                    ks: s1,
+                    roughness: r1,
+                },
+            ) => Surface::Metal {
+                ka: mix(*a0, *a1, w),
+                ks: mix(*s0, *s1, w),
+                roughness: mix(*r0, *r1, w),
+            },
+            (
+                Surface::Plastic {
+                    ka: a0,
+                    kd: d0,
+                    ks: s0,
+                    roughness: r0,
+                    specularcolor: c0,
+                },
+                Surface::Plastic {
+                    ka: a1,
+                    kd: d1,
+                    ks: s1,
+                    roughness: r1,
+                    specularcolor: c1,
+                },
+            ) => Surface::Plastic {
+                ka: mix(*a0, *a1, w),
+                kd: mix(*d0, *d1, w),
+                ks: mix(*s0, *s1, w),
+                roughness: mix(*r0, *r1, w),
+                specularcolor: mix3(*c0, *c1, w),
+            },
+            _ => a.clone(),
+        }
+    }
+
     /// Whether the shader reads lights (so the light loop can be skipped).
     pub fn uses_lights(&self) -> bool {
         !matches!(self, Surface::Default | Surface::Constant)
     }
+}
+
+fn mix(a: f64, b: f64, w: f64) -> f64 {
+    a + (b - a) * w
+}
+
+fn mix3(a: Rgb, b: Rgb, w: f64) -> Rgb {
+    [0, 1, 2].map(|c| mix(a[c], b[c], w))
 }
 
 /// One shading point.
@@ -236,6 +342,44 @@ mod tests {
     use super::*;
     use crate::lights::LightKind;
     use crate::math::v3;
+
+    #[test]
+    fn shader_keys_interpolate_their_numbers() {
+        let a = Surface::Plastic {
+            ka: 1.0,
+            kd: 0.2,
+            ks: 0.5,
+            roughness: 0.1,
+            specularcolor: [1.0, 0.0, 0.0],
+        };
+        let b = Surface::Plastic {
+            ka: 1.0,
+            kd: 0.8,
+            ks: 0.5,
+            roughness: 0.3,
+            specularcolor: [0.0, 0.0, 1.0],
+        };
+        let Surface::Plastic {
+            kd,
+            roughness,
+            specularcolor,
+            ..
+        } = Surface::lerp(&a, &b, 0.25)
+        else {
+            panic!("not plastic");
+        };
+        assert!((kd - 0.35).abs() < 1e-12 && (roughness - 0.15).abs() < 1e-12);
+        assert!((specularcolor[0] - 0.75).abs() < 1e-12 && (specularcolor[2] - 0.25).abs() < 1e-12);
+        assert_eq!(Surface::lerp(&a, &b, 0.0), a);
+        assert_eq!(Surface::lerp(&a, &b, 1.0), b);
+        // Different shaders: the first.
+        assert_eq!(Surface::lerp(&a, &Surface::Constant, 0.5), a);
+        let f = |d| Volume::Fog {
+            distance: d,
+            background: [0.0; 3],
+        };
+        assert_eq!(Volume::lerp(&f(1.0), &f(3.0), 0.5), f(2.0));
+    }
 
     #[test]
     fn matte_follows_lamberts_cosine() {

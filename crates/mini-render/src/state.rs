@@ -8,7 +8,7 @@ use crate::film::{Channels, Exposure, Film, Quantize};
 use crate::filter::{Filter, Kind};
 use crate::lights::{Light, LightKind};
 use crate::math::{keys_at, v3, Rgb, M4, V3};
-use crate::shaders::{ShaderParams, Surface};
+use crate::shaders::{ShaderParams, Surface, Volume};
 use crate::shapes;
 use crate::shapes::patch::{self, Basis};
 use ri_validate::Validator;
@@ -100,7 +100,7 @@ pub struct Attributes {
     pub color: Rgb,
     pub opacity: Rgb,
     pub surface: Surface,
-    pub atmosphere: Option<crate::shaders::Volume>,
+    pub atmosphere: Option<Volume>,
     pub shading_rate: f64,
     /// ShadingInterpolation "smooth".
     pub smooth: bool,
@@ -120,6 +120,21 @@ pub struct Attributes {
     /// `color` and `opacity` hold the first.
     pub color_keys: Option<Arc<[(f64, Rgb)]>>,
     pub opacity_keys: Option<Arc<[(f64, Rgb)]>>,
+    /// Surface and Atmosphere given in a motion block, every key naming the same shader: (time, shader) keys,
+    /// their parameters linearly between them (graphics-state.txt "Motion": shader variables change linearly
+    /// between knots); `surface` and `atmosphere` hold the first.
+    pub surface_keys: Option<Arc<[(f64, Surface)]>>,
+    pub atmosphere_keys: Option<Arc<[(f64, Volume)]>>,
+}
+
+impl Attributes {
+    /// Whether colours or shaders move (keys of Color, Opacity, Surface or Atmosphere from a motion block).
+    pub fn moving_shading(&self) -> bool {
+        self.color_keys.is_some()
+            || self.opacity_keys.is_some()
+            || self.surface_keys.is_some()
+            || self.atmosphere_keys.is_some()
+    }
 }
 
 impl Default for Attributes {
@@ -140,6 +155,8 @@ impl Default for Attributes {
             trim: None,
             color_keys: None,
             opacity_keys: None,
+            surface_keys: None,
+            atmosphere_keys: None,
         }
     }
 }
@@ -189,6 +206,10 @@ struct MotionBlock {
     /// Each key's Color (true) or Opacity (false).
     colors: Vec<Rgb>,
     color_kind: bool,
+    /// Each key's Surface: its shader name and the shader.
+    surfaces: Vec<(Vec<u8>, Surface)>,
+    /// Each key's Atmosphere (None: not built in).
+    atmospheres: Vec<(Vec<u8>, Option<Volume>)>,
     span: Span,
 }
 
@@ -271,6 +292,23 @@ fn f(x: f32) -> f64 {
     x as f64
 }
 
+/// The value of (time, value) keys at `t`: linearly between the two keys around it (graphics-state.txt
+/// "Motion": parameter values change linearly over the intervals between knots), the first or the last
+/// outside them.
+fn value_at<T: Clone>(keys: &[(f64, T)], t: f64, lerp: impl Fn(&T, &T, f64) -> T) -> T {
+    let times: smallvec::SmallVec<[f64; 8]> = keys.iter().map(|k| k.0).collect();
+    let (i, j, w) = crate::math::bracket(&times, t);
+    if i == j || w == 0.0 {
+        keys[i].1.clone()
+    } else {
+        lerp(&keys[i].1, &keys[j].1, w)
+    }
+}
+
+fn lerp_rgb(a: &Rgb, b: &Rgb, w: f64) -> Rgb {
+    [0, 1, 2].map(|c| a[c] + (b[c] - a[c]) * w)
+}
+
 impl State {
     /// `follow_archives`: the input layer reads ReadArchive's files in place (nothing to do here).
     pub fn new(overrides: Overrides, frame_filter: Option<i32>, follow_archives: bool) -> State {
@@ -348,8 +386,10 @@ impl State {
     }
 
     /// One request of a motion block (RENDER-NOTES §1.10; graphics-state.txt's table of what may move):
-    /// transformations, primitives, Color and Opacity become keys; anything else takes its first key, with one
-    /// warning naming it.
+    /// transformations, primitives, Color, Opacity, Surface and Atmosphere become keys; Displacement, Interior,
+    /// Exterior and AreaLightSource are not supported at all (each key warns as outside a block); anything
+    /// else (LightSource: lights do not change over the shutter) takes its first key, with one warning naming
+    /// it.
     fn motion_key(&mut self, r: &Request, span: Span, v: &Validator) -> Option<Scene> {
         let mb = self.motion.as_mut()?;
         let k = mb.next;
@@ -396,6 +436,42 @@ impl State {
             } else {
                 None
             };
+        }
+        // graphics-state.txt "Motion": shader variables change linearly between knots; every key is read
+        // (its warnings too), the first is the current shader until MotionEnd.
+        if let Request::Surface(x) = r {
+            let s = self.surface_shader(x, span);
+            if k == 0 {
+                let a = self.attrs_mut();
+                a.surface = s.clone();
+                a.surface_keys = None;
+            }
+            if let Some(mb) = self.motion.as_mut() {
+                mb.surfaces.push((x.name.as_bytes().to_vec(), s));
+            }
+            return None;
+        }
+        if let Request::Atmosphere(x) = r {
+            let s = self.atmosphere_shader(x, span);
+            if k == 0 {
+                let a = self.attrs_mut();
+                a.atmosphere = s.clone();
+                a.atmosphere_keys = None;
+            }
+            if let Some(mb) = self.motion.as_mut() {
+                mb.atmospheres.push((x.name.as_bytes().to_vec(), s));
+            }
+            return None;
+        }
+        if matches!(
+            r,
+            Request::Displacement(_)
+                | Request::Interior(_)
+                | Request::Exterior(_)
+                | Request::AreaLightSource(_)
+        ) {
+            // Ignored with their own warning (once a shader name): nothing to interpolate.
+            return self.request_now(r, span, v);
         }
         if r.spec().is_some_and(|s| s.is_primitive()) {
             // `add` keeps the primitives of this key (`mb.next - 1`).
@@ -480,6 +556,18 @@ impl State {
                 a.opacity_keys = Some(keys);
             }
         }
+        if mb.surfaces.len() == mb.times.len() {
+            let keys: Vec<(Vec<u8>, Option<Surface>)> =
+                mb.surfaces.into_iter().map(|(n, s)| (n, Some(s))).collect();
+            if let Some(keys) = self.shader_keys("Surface", &mb.times, keys, mb.span) {
+                self.attrs_mut().surface_keys = Some(keys);
+            }
+        }
+        if mb.atmospheres.len() == mb.times.len() {
+            if let Some(keys) = self.shader_keys("Atmosphere", &mb.times, mb.atmospheres, mb.span) {
+                self.attrs_mut().atmosphere_keys = Some(keys);
+            }
+        }
         let mut shapes = mb.shapes.into_iter();
         let Some(first) = shapes.next() else {
             return;
@@ -509,6 +597,42 @@ impl State {
             }
             self.push_prim(&keys, &xforms, attrs.clone(), vars);
         }
+    }
+
+    /// The keys of a shader given in a motion block, when they move: every key must name the same shader
+    /// (graphics-state.txt "Motion": only numerical values may be interpolated), else one warning and None
+    /// (the first key, already current, stays; the validator reports such a block as E0018, which stops a
+    /// `Renderer` before this, so this is the state's own fallback). None too when the keys are all equal or
+    /// the shader is not built in.
+    fn shader_keys<T: Clone + PartialEq>(
+        &mut self,
+        kind: &str,
+        times: &[f64],
+        keys: Vec<(Vec<u8>, Option<T>)>,
+        span: Span,
+    ) -> Option<Arc<[(f64, T)]>> {
+        let first = keys.first()?;
+        if let Some(other) = keys.iter().find(|k| k.0 != first.0) {
+            let (a, b) = (
+                String::from_utf8_lossy(&first.0).into_owned(),
+                String::from_utf8_lossy(&other.0).into_owned(),
+            );
+            self.warn(
+                &format!("motion {kind} names"),
+                span,
+                format!(
+                    "the keys of {kind} in a motion block name different shaders (\"{a}\", \"{b}\"); they \
+                     must name the same one: its first key is used"
+                ),
+            );
+            return None;
+        }
+        let values: Option<Vec<T>> = keys.into_iter().map(|k| k.1).collect();
+        let values = values?;
+        if values.iter().all(|s| *s == values[0]) {
+            return None;
+        }
+        Some(times.iter().copied().zip(values).collect())
     }
 
     /// The current transformation as keys (one when static).
@@ -545,56 +669,80 @@ impl State {
             }
         };
         let deforms = shapes.len() > 1;
-        // Moving Color and Opacity, unless the primitive gives its own Cs or Os.
+        // Moving Color and Opacity, unless the primitive gives its own Cs or Os; moving shaders.
         let ck = attrs.color_keys.clone().filter(|_| vars.cs.is_none());
         let ok = attrs.opacity_keys.clone().filter(|_| vars.os.is_none());
-        let rgb_at = |k: &[(f64, Rgb)], t: f64| {
-            let times: Vec<f64> = k.iter().map(|k| k.0).collect();
-            let (i, j, w) = crate::math::bracket(&times, t);
-            let (a, b) = (k[i].1, k[j].1);
-            [0, 1, 2].map(|c| a[c] + (b[c] - a[c]) * w)
-        };
-        // Shaded at shutter open: the attributes carry the colours there.
+        let sk = attrs.surface_keys.clone();
+        let vk = attrs.atmosphere_keys.clone();
+        // Shaded at shutter open: the attributes carry the colours and shaders there.
         let mut attrs = attrs;
-        if ck.is_some() || ok.is_some() {
+        let shading = ck.is_some() || ok.is_some() || sk.is_some() || vk.is_some();
+        if shading {
             let a = Arc::make_mut(&mut attrs);
             if let Some(k) = &ck {
-                a.color = rgb_at(k, open);
+                a.color = value_at(k, open, lerp_rgb);
             }
             if let Some(k) = &ok {
-                a.opacity = rgb_at(k, open);
+                a.opacity = value_at(k, open, lerp_rgb);
+            }
+            if let Some(k) = &sk {
+                a.surface = value_at(k, open, Surface::lerp);
+            }
+            if let Some(k) = &vk {
+                a.atmosphere = Some(value_at(k, open, Volume::lerp));
             }
         }
-        let colours = ck.is_some() || ok.is_some();
-        if close <= open || (!deforms && !colours && xforms.len() <= 1) {
+        if close <= open || (!deforms && !shading && xforms.len() <= 1) {
             let m = keys_at(xforms, open);
             self.prims
                 .push(Primitive::new(shape_at(open), Arc::new(m), attrs, vars));
             return;
         }
         let mut times = vec![open, close];
-        let ctimes = ck
+        let rgb_times = ck
             .iter()
             .chain(ok.iter())
             .flat_map(|k| k.iter().map(|k| k.0));
+        let shader_times = sk.iter().flat_map(|k| k.iter().map(|k| k.0));
+        let volume_times = vk.iter().flat_map(|k| k.iter().map(|k| k.0));
         times.extend(
             stimes
                 .iter()
                 .copied()
                 .chain(xforms.iter().map(|k| k.0))
-                .chain(ctimes)
+                .chain(rgb_times)
+                .chain(shader_times)
+                .chain(volume_times)
                 .filter(|&t| t > open && t < close),
         );
         times.sort_by(f64::total_cmp);
         times.dedup();
         let to_camera: Vec<M4> = times.iter().map(|&t| keys_at(xforms, t)).collect();
-        let moves = deforms || colours || to_camera.iter().any(|m| *m != to_camera[0]);
+        // Values at every key time; those that do not change over the shutter (keys all outside it) are
+        // shaded once, as static ones (RENDER-NOTES §1.12).
+        fn over<T: Clone + PartialEq>(
+            keys: Option<Arc<[(f64, T)]>>,
+            times: &[f64],
+            lerp: impl Fn(&T, &T, f64) -> T + Copy,
+        ) -> Option<Vec<T>> {
+            let k = keys?;
+            let v: Vec<T> = times.iter().map(|&t| value_at(&k, t, lerp)).collect();
+            v.iter().any(|x| *x != v[0]).then_some(v)
+        }
+        let cs = over(ck, &times, lerp_rgb);
+        let os = over(ok, &times, lerp_rgb);
+        let surfaces = over(sk, &times, Surface::lerp);
+        let atmospheres = over(vk, &times, Volume::lerp);
+        let shading = cs.is_some() || os.is_some() || surfaces.is_some() || atmospheres.is_some();
+        let moves = deforms || shading || to_camera.iter().any(|m| *m != to_camera[0]);
         let mut p = Primitive::new(shape_at(open), Arc::new(to_camera[0]), attrs, vars);
         if moves {
             p.motion = Some(Box::new(crate::dice::Motion {
                 shapes: deforms.then(|| times.iter().map(|&t| shape_at(t)).collect()),
-                cs: ck.map(|k| times.iter().map(|&t| rgb_at(&k, t)).collect()),
-                os: ok.map(|k| times.iter().map(|&t| rgb_at(&k, t)).collect()),
+                cs,
+                os,
+                surfaces,
+                atmospheres,
                 times,
                 to_camera,
             }));
@@ -861,6 +1009,8 @@ impl State {
                     shapes: Vec::new(),
                     colors: Vec::new(),
                     color_kind: true,
+                    surfaces: Vec::new(),
+                    atmospheres: Vec::new(),
                     span,
                 });
             }
@@ -894,28 +1044,10 @@ impl State {
                 ]
             }
             Request::Surface(x) => {
-                let name = x.name.to_string_lossy().into_owned();
-                let nrgb = self.options.nrgb.clone();
-                let res = Resolved {
-                    params: &x.params,
-                    nrgb: nrgb.as_deref(),
-                };
-                let s = Surface::from_name(&name, &res);
-                if ["texturename", "texname"].iter().any(|t| {
-                    x.params.get(t).is_some_and(|p| matches!(&p.value, rib_ast::Value::Str(s) if !s.is_empty())
-                        || matches!(&p.value, rib_ast::Value::Strs(v) if v.iter().any(|s| !s.is_empty())))
-                }) {
-                    self.warn("textures", span, "textures are not supported: texture maps are ignored");
-                }
-                let s = s.unwrap_or_else(|| {
-                    self.warn(
-                        &format!("surface {name}"),
-                        span,
-                        format!("surface shader \"{name}\" is not built in: defaultsurface is used instead"),
-                    );
-                    Surface::Default
-                });
-                self.attrs_mut().surface = s;
+                let s = self.surface_shader(x, span);
+                let a = self.attrs_mut();
+                a.surface = s;
+                a.surface_keys = None;
             }
             Request::LightSource(x) => self.light(&x.name, &x.handle, &x.params, span),
             Request::AreaLightSource(x) => {
@@ -971,21 +1103,10 @@ impl State {
                 a.outside = !a.outside;
             }
             Request::Atmosphere(x) => {
-                let name = x.name.to_string_lossy().into_owned();
-                let nrgb = self.options.nrgb.clone();
-                let res = Resolved {
-                    params: &x.params,
-                    nrgb: nrgb.as_deref(),
-                };
-                let v = crate::shaders::Volume::from_name(&name, &res);
-                if v.is_none() && !(name.is_empty() || name == "null") {
-                    self.warn(
-                        &format!("atmosphere {name}"),
-                        span,
-                        format!("Atmosphere shader \"{name}\" is not built in: ignored"),
-                    );
-                }
-                self.attrs_mut().atmosphere = v;
+                let v = self.atmosphere_shader(x, span);
+                let a = self.attrs_mut();
+                a.atmosphere = v;
+                a.atmosphere_keys = None;
             }
             Request::Displacement(rib_ast::Displacement { name, .. })
             | Request::Interior(rib_ast::Interior { name, .. })
@@ -1090,9 +1211,7 @@ impl State {
                 if let Some(o) = self.objects.get(&x.handle).cloned() {
                     if self.active {
                         for (make, rel, attrs, vars) in &o.prims {
-                            let colours =
-                                attrs.color_keys.is_some() || attrs.opacity_keys.is_some();
-                            if colours && self.ctm_keys.is_none() {
+                            if attrs.moving_shading() && self.ctm_keys.is_none() {
                                 let xf = [(0.0, rel.mul(&self.ctm))];
                                 let shapes = [(0.0, make.clone())];
                                 self.push_prim(&shapes, &xf, attrs.clone(), vars.clone());
@@ -1334,6 +1453,52 @@ impl State {
             }
         }
         None
+    }
+
+    /// The surface shader of a Surface call (unknown: defaultsurface, with a warning).
+    fn surface_shader(&mut self, x: &rib_ast::Surface, span: Span) -> Surface {
+        let name = x.name.to_string_lossy().into_owned();
+        let nrgb = self.options.nrgb.clone();
+        let res = Resolved {
+            params: &x.params,
+            nrgb: nrgb.as_deref(),
+        };
+        let s = Surface::from_name(&name, &res);
+        if ["texturename", "texname"].iter().any(|t| {
+            x.params.get(t).is_some_and(|p| matches!(&p.value, rib_ast::Value::Str(s) if !s.is_empty())
+                || matches!(&p.value, rib_ast::Value::Strs(v) if v.iter().any(|s| !s.is_empty())))
+        }) {
+            self.warn("textures", span, "textures are not supported: texture maps are ignored");
+        }
+        s.unwrap_or_else(|| {
+            self.warn(
+                &format!("surface {name}"),
+                span,
+                format!(
+                    "surface shader \"{name}\" is not built in: defaultsurface is used instead"
+                ),
+            );
+            Surface::Default
+        })
+    }
+
+    /// The volume shader of an Atmosphere call (None for "null", none, or one not built in, with a warning).
+    fn atmosphere_shader(&mut self, x: &rib_ast::Atmosphere, span: Span) -> Option<Volume> {
+        let name = x.name.to_string_lossy().into_owned();
+        let nrgb = self.options.nrgb.clone();
+        let res = Resolved {
+            params: &x.params,
+            nrgb: nrgb.as_deref(),
+        };
+        let v = Volume::from_name(&name, &res);
+        if v.is_none() && !(name.is_empty() || name == "null") {
+            self.warn(
+                &format!("atmosphere {name}"),
+                span,
+                format!("Atmosphere shader \"{name}\" is not built in: ignored"),
+            );
+        }
+        v
     }
 
     /// Saves the current transformation (and the attributes when `attrs`).

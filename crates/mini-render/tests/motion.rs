@@ -563,3 +563,227 @@ fn motion_inside_an_object_definition_warns() {
     // The first key: the square at rest.
     assert_profile(&render(&s), &|_| 0.0);
 }
+
+/// The red channel of the pixels fully inside the square of the motion scenes (columns 25..39, every row):
+/// their mean and their largest distance from `want`.
+fn inside_red(f: &Frame, want: f64) -> (f64, f64) {
+    let (mut sum, mut worst, mut n) = (0.0, 0.0f64, 0);
+    for y in 0..8 {
+        for x in 25..39 {
+            let r = f.image.rgba[(y * f.image.width + x) as usize][0] as f64;
+            sum += r;
+            worst = worst.max((r - want).abs());
+            n += 1;
+        }
+    }
+    (sum / n as f64, worst)
+}
+
+/// motion-shader-params.rib with its motion block of Surface calls replaced by `surface` (one request or a
+/// whole block).
+fn shader_scene(surface: &str) -> String {
+    let s = with(&corpus("motion-shader-params.rib"), "Surface", "");
+    let s = with(&s, "MotionEnd", "");
+    with(&s, "MotionBegin", surface)
+}
+
+#[test]
+fn surface_parameters_in_a_motion_block_interpolate_over_the_shutter() {
+    // graphics-state.txt "Motion": shader variables change linearly between knots. matte lit head-on by a
+    // distant light of intensity 1 gives Ci = Kd, so with Kd going 0.2 → 0.8 over the shutter every covered
+    // pixel is the mean of Kd over its samples' times: 0.5 up to the time stratification (256 samples a
+    // pixel: within 0.01 a pixel, 0.002 over the 112 pixels inside the square).
+    let s = corpus("motion-shader-params.rib");
+    let f = render(&s);
+    let still = render(&shader_scene("Surface \"matte\" \"Kd\" 0.5"));
+    let (m0, w0) = inside_red(&still, 0.5);
+    assert!(w0 < 1e-6, "static Kd 0.5: {m0} (worst {w0})");
+    let (m, w) = inside_red(&f, 0.5);
+    eprintln!("moving Kd: mean {m:.5}, worst pixel off by {w:.5}");
+    assert!(w < 0.01, "worst pixel off by {w}");
+    assert!((m - 0.5).abs() < 0.002, "mean {m}");
+    assert!(warnings(&s).is_empty(), "{:?}", warnings(&s));
+    // Half the shutter: Kd from 0.2 to 0.5, mean 0.35.
+    let (m, w) = inside_red(&render(&with(&s, "Shutter", "Shutter 0 0.5")), 0.35);
+    assert!(
+        w < 0.01 && (m - 0.35).abs() < 0.002,
+        "half shutter: mean {m}, worst {w}"
+    );
+    // Three keys, piecewise: 0.2 → 0.8 over [0, 0.5], then 0.8: mean 0.5·0.5 + 0.5·0.8 = 0.65.
+    let three = shader_scene(
+        "MotionBegin [0 0.5 1] Surface \"matte\" \"Kd\" 0.2 Surface \"matte\" \"Kd\" 0.8 \
+         Surface \"matte\" \"Kd\" 0.8 MotionEnd",
+    );
+    let (m, w) = inside_red(&render(&three), 0.65);
+    assert!(
+        w < 0.01 && (m - 0.65).abs() < 0.002,
+        "three keys: mean {m}, worst {w}"
+    );
+    // A still shutter (open == close) renders the first key exactly, as a static Kd 0.2 does.
+    let shut = render(&with(&s, "Shutter", "Shutter 0 0"));
+    let first = render(&with(
+        &shader_scene("Surface \"matte\" \"Kd\" 0.2"),
+        "Shutter",
+        "Shutter 0 0",
+    ));
+    assert!(shut.image == first.image);
+    assert!(
+        inside_red(&shut, 0.2).1 < 1e-7,
+        "first key: Kd 0.2 (as f32)"
+    );
+}
+
+/// The renderer's graphics state driven past the validator's errors (what `Renderer` never does: an error
+/// stops it): the warnings of the state and the image of the first frame.
+fn past_errors(scene: &str) -> (Vec<String>, mini_render::film::Image) {
+    let mut v = ri_validate::Validator::new(ri_validate::Options::default());
+    let mut state = mini_render::state::State::new(Default::default(), None, false);
+    let mut diags = Vec::new();
+    let mut frame = None;
+    for item in rib_lexer::Parser::from_bytes(scene.as_bytes()) {
+        v.item(&item, &mut diags);
+        let r = item.expect("parses");
+        if let Some(scene) = state.request(&r.value, r.span, &v) {
+            frame.get_or_insert(scene);
+        }
+    }
+    let scene = frame.expect("a frame");
+    let image = mini_render::render::render(&scene, &Default::default()).0;
+    (
+        state.warnings.into_iter().map(|w| w.message).collect(),
+        image,
+    )
+}
+
+#[test]
+fn surface_keys_of_different_shaders_warn_and_take_the_first() {
+    let s = shader_scene(
+        "MotionBegin [0 1] Surface \"matte\" \"Kd\" 0.2 Surface \"plastic\" \"Kd\" 0.8 MotionEnd",
+    );
+    // The validator's error (E0018, motion-samples-differ): the renderer stops there.
+    let mut r = Renderer::new(Settings::default());
+    let mut events = Vec::new();
+    for item in rib_lexer::Parser::from_bytes(s.as_bytes()) {
+        r.item(&item, &mut events);
+    }
+    r.finish(&mut events);
+    assert!(r.had_errors());
+    assert!(!events.iter().any(|e| matches!(e, Event::Frame(_))));
+    // The graphics state past it: one warning, and the first key.
+    let (w, image) = past_errors(&s);
+    assert!(
+        w.iter()
+            .any(|m| m.contains("different shaders") && m.contains("first key")),
+        "{w:?}"
+    );
+    assert_eq!(w.len(), 1, "{w:?}");
+    let first = render(&shader_scene("Surface \"matte\" \"Kd\" 0.2"));
+    assert!(image == first.image);
+}
+
+#[test]
+fn equal_surface_keys_take_the_static_path() {
+    let s = shader_scene(
+        "MotionBegin [0 1] Surface \"matte\" \"Kd\" 0.2 Surface \"matte\" \"Kd\" 0.2 MotionEnd",
+    );
+    let first = render(&shader_scene("Surface \"matte\" \"Kd\" 0.2"));
+    assert!(render(&s).image == first.image);
+    assert!(warnings(&s).is_empty(), "{:?}", warnings(&s));
+}
+
+#[test]
+fn shaders_in_a_motion_block_are_not_reported_as_not_interpolated() {
+    // The example of the issue: plastic whose Kd and roughness move, lit from the camera, on a sphere.
+    let scene = |block: &str| {
+        format!(
+            "Format 32 32 1\nPixelSamples 8 8\nShutter 0 1\nProjection \"orthographic\"\n\
+             ScreenWindow -1.2 1.2 -1.2 1.2\nTranslate 0 0 5\nWorldBegin\n\
+             LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [0 0 1]\n{block}\n\
+             Sphere 1 -1 1 360\nWorldEnd\n"
+        )
+    };
+    let (a, b) = (
+        "Surface \"plastic\" \"Kd\" 0.2 \"roughness\" 0.1",
+        "Surface \"plastic\" \"Kd\" 0.8 \"roughness\" 0.3",
+    );
+    let moving = scene(&format!("MotionBegin [0 1]\n{a}\n{b}\nMotionEnd"));
+    let w = warnings(&moving);
+    assert!(w.is_empty(), "{w:?}");
+    // Ci rises with Kd and with roughness (N·H ≤ 1 to a smaller power) at every point, so each pixel lies
+    // between the renders of the two keys, and the image is neither of them.
+    let f = render(&moving);
+    let (f0, f1) = (render(&scene(a)), render(&scene(b)));
+    let (mut s, mut s0, mut s1) = (0.0, 0.0, 0.0);
+    for ((p, p0), p1) in f.image.rgba.iter().zip(&f0.image.rgba).zip(&f1.image.rgba) {
+        for c in 0..3 {
+            assert!(
+                p[c] >= p0[c] - 1e-5 && p[c] <= p1[c] + 1e-5,
+                "{p:?} not in {p0:?}..{p1:?}"
+            );
+        }
+        (s, s0, s1) = (s + p[0] as f64, s0 + p0[0] as f64, s1 + p1[0] as f64);
+    }
+    assert!(
+        s > s0 + 0.2 * (s1 - s0) && s < s1 - 0.2 * (s1 - s0),
+        "{s0} < {s} < {s1}"
+    );
+    // Atmosphere too, and Displacement (not supported) warns only that.
+    for block in [
+        "Surface \"constant\" MotionBegin [0 1] Atmosphere \"fog\" \"distance\" 1 \
+         Atmosphere \"fog\" \"distance\" 2 MotionEnd",
+        "MotionBegin [0 1] Displacement \"bumpy\" Displacement \"bumpy\" MotionEnd",
+    ] {
+        let w = warnings(&scene(block));
+        assert!(
+            !w.iter().any(|m| m.contains("not interpolated")),
+            "{block}: {w:?}"
+        );
+    }
+}
+
+#[test]
+fn atmosphere_parameters_in_a_motion_block_interpolate_over_the_shutter() {
+    // fog mixes Ci toward its background by d = 1 − exp(−|I|/distance): linear in the background, so a
+    // background going from black to white over the shutter averages to the fog of a grey 0.5 background
+    // (within 0.01 a pixel, 0.002 over the square).
+    let s = with(
+        &corpus("motion-shader-params.rib"),
+        "LightSource",
+        "Surface \"constant\" Color [0 0 0]",
+    );
+    let s = with(&s, "Surface \"matte\" \"Kd\" 0.2", "");
+    let s = with(&s, "Surface \"matte\" \"Kd\" 0.8", "");
+    let fog = |bg: &str| format!("Atmosphere \"fog\" \"distance\" 5 \"background\" [{bg}]");
+    let moving = with(
+        &s,
+        "MotionBegin",
+        &format!("MotionBegin [0 1] {} {}", fog("0 0 0"), fog("1 1 1")),
+    );
+    let still = with(
+        &with(&s, "MotionBegin", &fog("0.5 0.5 0.5")),
+        "MotionEnd",
+        "",
+    );
+    let want = inside_red(&render(&still), 0.0).0;
+    // |I| = 5 in the orthographic camera: d = 1 − 1/e.
+    assert!(
+        (want - 0.5 * (1.0 - (-1.0f64).exp())).abs() < 1e-5,
+        "{want}"
+    );
+    let (m, w) = inside_red(&render(&moving), want);
+    assert!(
+        w < 0.01 && (m - want).abs() < 0.002,
+        "mean {m} vs {want}, worst {w}"
+    );
+    assert!(warnings(&moving).is_empty(), "{:?}", warnings(&moving));
+    // Different volume shaders (the validator's error): past it, the first key, with one warning.
+    let mixed = with(
+        &s,
+        "MotionBegin",
+        &format!("MotionBegin [0 1] {} Atmosphere \"depthcue\"", fog("0 0 0")),
+    );
+    let (w, image) = past_errors(&mixed);
+    assert!(w.iter().any(|m| m.contains("different shaders")), "{w:?}");
+    let first = with(&with(&s, "MotionBegin", &fog("0 0 0")), "MotionEnd", "");
+    assert!(image == render(&first).image);
+}

@@ -281,11 +281,7 @@ impl State {
             mb.shapes[k].push((make, vars));
             return;
         }
-        if self.recording.is_some()
-            && (self.ctm_keys.is_some()
-                || self.attrs.color_keys.is_some()
-                || self.attrs.opacity_keys.is_some())
-        {
+        if self.recording.is_some() && (self.ctm_keys.is_some() || self.attrs.moving_shading()) {
             self.warn(
                 "motion in object",
                 rib_ast::Span::default(),
@@ -298,11 +294,8 @@ impl State {
             obj.prims.push((make, rel, self.attrs.clone(), vars));
             return;
         }
-        if self.ctm_keys.is_some()
-            || self.attrs.color_keys.is_some()
-            || self.attrs.opacity_keys.is_some()
-        {
-            // A moving transformation or moving colours: a moving primitive (RENDER-NOTES §1.10).
+        if self.ctm_keys.is_some() || self.attrs.moving_shading() {
+            // A moving transformation, moving colours or shaders: a moving primitive (RENDER-NOTES §1.10).
             let xforms = self.xform_keys();
             self.push_prim(&[(0.0, make)], &xforms, self.attrs.clone(), vars);
             return;
