@@ -141,15 +141,19 @@ pub struct Motion {
     pub surfaces: Option<Vec<crate::shaders::Surface>>,
     /// The atmosphere a key (a motion block of Atmosphere requests); key 0 is the attributes' `atmosphere`.
     pub atmospheres: Option<Vec<crate::shaders::Volume>>,
+    /// The primitive's lights on a key, when one of them moves (a motion block of LightSource requests, its
+    /// parameters interpolated); key 0 is the scene's lights, which are those at shutter open.
+    pub lights: Option<std::sync::Arc<[Vec<crate::lights::Light>]>>,
 }
 
 impl Motion {
-    /// Whether a grid is shaded again at each key (moving colours or shaders).
+    /// Whether a grid is shaded again at each key (moving colours, shaders or lights).
     pub fn shades_keys(&self) -> bool {
         self.cs.is_some()
             || self.os.is_some()
             || self.surfaces.is_some()
             || self.atmospheres.is_some()
+            || self.lights.is_some()
     }
 }
 

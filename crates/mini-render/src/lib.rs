@@ -24,12 +24,16 @@
 //! * Motion blur (RENDER-NOTES §1.10): moving transformations (the camera's too) and deforming primitives
 //!   are keys resampled to the shutter; a grid is diced with one lattice at every key, shaded once at
 //!   shutter open, and each sample (its own stratified, jittered time) tests the micropolygon with raster
-//!   x, y and camera z linearly between the bracketing projected keys. Color, Opacity, Surface and
-//!   Atmosphere keys (a shader's parameters interpolated; every key must name the same shader, else the
-//!   first key and one warning) are shaded at each key (at shutter open) and the colours interpolated per
-//!   sample: exact for what a shader is linear in (Ka, Kd, Ks, colours), a chord between the keys for the
-//!   rest (roughness, fog distance). Other requests in a motion block (LightSource, Projection) take their
-//!   first key, with one warning (`state`, `hider`).
+//!   x, y and camera z linearly between the bracketing projected keys. Color, Opacity, Surface,
+//!   Atmosphere and LightSource keys (a shader's parameters interpolated; every key must name the same
+//!   shader, a light the same handle, else the first key and one warning) are shaded at each key (at
+//!   shutter open; a primitive lit by a moving light at that light's key times too, with every light as it
+//!   is then) and the colours interpolated per sample: exact for what a shader is linear in (Ka, Kd, Ks,
+//!   colours, intensity, lightcolor), a chord between the keys for the rest (roughness, fog distance, a
+//!   light's position, direction and cone). A light's `from` and `to` interpolate in the coordinate system
+//!   current at the LightSource; a light in a moving coordinate system stays where it is at shutter open.
+//!   Other requests in a motion block (Projection) take their first key, with one warning (`state`,
+//!   `hider`).
 //! * Depth of field (RENDER-NOTES §1.11): a thin lens of radius 0.5·focallength/fstop; each sample's lens
 //!   position (stratified, its own hash dimensions) shifts a vertex by a·(1/D − 1/z), signed (`camera`).
 //! * Only what the scene calls for (RENDER-NOTES §1.12): a primitive that does not move over the shutter is

@@ -277,13 +277,23 @@ fn bucket(
             xy.push([x, y]);
             z.push(p.z);
         }
-        // Moving Color, Opacity or shader parameters: the grid shaded again (at shutter open) with each key's
-        // colours and shaders, so a sample's colour is interpolated at its time (graphics-state.txt "Motion":
-        // appearance parameters change linearly between knots). Between two keys the shaded colours
-        // interpolate, which is the shader at the interpolated parameters where it is linear in them.
+        // Moving Color, Opacity, shader or light parameters: the grid shaded again (at shutter open) with each
+        // key's colours, shaders and lights, so a sample's colour is interpolated at its time
+        // (graphics-state.txt "Motion": appearance parameters change linearly between knots). Between two
+        // keys the shaded colours interpolate, which is the shader at the interpolated parameters where it is
+        // linear in them.
         if let Some(m) = prim.motion.as_ref().filter(|m| m.shades_keys()) {
+            let mut key_lights: Vec<&Light> = Vec::new();
             for k in 1..m.times.len() {
                 let surface = m.surfaces.as_ref().map_or(&attrs.surface, |s| &s[k]);
+                let lights = match &m.lights {
+                    Some(l) => {
+                        key_lights.clear();
+                        key_lights.extend(l[k].iter().filter(|l| l.color != [0.0; 3]));
+                        &key_lights
+                    }
+                    None => &lights,
+                };
                 let atmosphere = match &m.atmospheres {
                     Some(v) => Some(&v[k]),
                     None => attrs.atmosphere.as_ref(),
@@ -297,7 +307,7 @@ fn bucket(
                         cs: m.cs.as_ref().map_or(g.cs[i], |c| c[k]),
                         os: m.os.as_ref().map_or(g.os[i], |c| c[k]),
                     };
-                    let (mut c, mut a) = shaders::shade(surface, &pt, &lights);
+                    let (mut c, mut a) = shaders::shade(surface, &pt, lights);
                     if let Some(vol) = atmosphere {
                         let depth = (p.z - cam.near) / (cam.far - cam.near);
                         vol.apply(&mut c, &mut a, pt.i, depth);

@@ -6,7 +6,7 @@ use crate::camera::{Camera, Lens, Projection};
 use crate::dice::{Primitive, Vars};
 use crate::film::{Channels, Exposure, Film, Quantize};
 use crate::filter::{Filter, Kind};
-use crate::lights::{Light, LightKind};
+use crate::lights::{Base, Light, LightKeys, LightParams};
 use crate::math::{keys_at, v3, Rgb, M4, V3};
 use crate::shaders::{ShaderParams, Surface, Volume};
 use crate::shapes;
@@ -192,6 +192,9 @@ type Maker = Arc<dyn Fn() -> Box<dyn shapes::Shape> + Send + Sync>;
 /// Transformation keys of a moving coordinate system: (time, matrix), times increasing.
 type Keys = Arc<[(f64, M4)]>;
 
+/// The lights on a primitive at each of its motion times (`State::light_cache`).
+type LightCache = (Arc<[usize]>, Vec<f64>, Option<Arc<[Vec<Light>]>>);
+
 /// A MotionBegin block being read (RENDER-NOTES §1.10): one request a key.
 struct MotionBlock {
     times: Vec<f64>,
@@ -210,6 +213,8 @@ struct MotionBlock {
     surfaces: Vec<(Vec<u8>, Surface)>,
     /// Each key's Atmosphere (None: not built in).
     atmospheres: Vec<(Vec<u8>, Option<Volume>)>,
+    /// Each key's LightSource: its shader name, its handle and its parameters (None: casts no light).
+    lights: Vec<(Vec<u8>, Handle, Option<LightParams>)>,
     span: Span,
 }
 
@@ -242,6 +247,14 @@ pub struct State {
     frame_filter: Option<i32>,
     prims: Vec<Primitive>,
     lights: Vec<Light>,
+    /// The keys of each light given in a motion block (None: a still light), by its index in `lights`, whose
+    /// entry is the light at shutter open.
+    light_keys: Vec<Option<Arc<LightKeys>>>,
+    /// Whether any light of this world moves: without one, nothing about lights is looked at per primitive.
+    moving_lights: bool,
+    /// The lights at each motion time of the last primitive lit by a moving light (the lights on, the times),
+    /// shared by the primitives after it that have the same.
+    light_cache: Option<LightCache>,
     light_handles: HashMap<Handle, usize>,
     objects: HashMap<Handle, Arc<Object>>,
     recording: Option<(Handle, Object, M4)>,
@@ -331,6 +344,9 @@ impl State {
             frame_filter,
             prims: Vec::new(),
             lights: Vec::new(),
+            light_keys: Vec::new(),
+            moving_lights: false,
+            light_cache: None,
             light_handles: HashMap::new(),
             objects: HashMap::new(),
             recording: None,
@@ -386,10 +402,9 @@ impl State {
     }
 
     /// One request of a motion block (RENDER-NOTES §1.10; graphics-state.txt's table of what may move):
-    /// transformations, primitives, Color, Opacity, Surface and Atmosphere become keys; Displacement, Interior,
-    /// Exterior and AreaLightSource are not supported at all (each key warns as outside a block); anything
-    /// else (LightSource: lights do not change over the shutter) takes its first key, with one warning naming
-    /// it.
+    /// transformations, primitives, Color, Opacity, Surface, Atmosphere and LightSource become keys;
+    /// Displacement, Interior, Exterior and AreaLightSource are not supported at all (each key warns as
+    /// outside a block); anything else (Projection) takes its first key, with one warning naming it.
     fn motion_key(&mut self, r: &Request, span: Span, v: &Validator) -> Option<Scene> {
         let mb = self.motion.as_mut()?;
         let k = mb.next;
@@ -460,6 +475,19 @@ impl State {
             }
             if let Some(mb) = self.motion.as_mut() {
                 mb.atmospheres.push((x.name.as_bytes().to_vec(), s));
+            }
+            return None;
+        }
+        // A light's parameters change linearly between knots too: the first key makes the light (on from
+        // here, as outside a block), MotionEnd gives it its keys.
+        if let Request::LightSource(x) = r {
+            let p = self.light_params(&x.name, &x.params, span);
+            if let (0, Some(p)) = (k, &p) {
+                self.add_light(&x.handle, p);
+            }
+            if let Some(mb) = self.motion.as_mut() {
+                mb.lights
+                    .push((x.name.as_bytes().to_vec(), x.handle.clone(), p));
             }
             return None;
         }
@@ -568,6 +596,9 @@ impl State {
                 self.attrs_mut().atmosphere_keys = Some(keys);
             }
         }
+        if mb.lights.len() == mb.times.len() {
+            self.light_motion(&mb.times, mb.lights, mb.span);
+        }
         let mut shapes = mb.shapes.into_iter();
         let Some(first) = shapes.next() else {
             return;
@@ -635,6 +666,87 @@ impl State {
         Some(times.iter().copied().zip(values).collect())
     }
 
+    /// The keys of a LightSource given in a motion block, when they move: the light its first key made gets
+    /// them, and its entry in `lights` becomes the light at shutter open. Every key must name the same shader
+    /// and the same handle (the validator's E0018 otherwise, which stops a `Renderer` before this): else one
+    /// warning, and the first key stays a still light. Keys all equal leave it still too.
+    fn light_motion(
+        &mut self,
+        times: &[f64],
+        keys: Vec<(Vec<u8>, Handle, Option<LightParams>)>,
+        span: Span,
+    ) {
+        let Some(handle) = keys.first().map(|k| k.1.clone()) else {
+            return;
+        };
+        if keys.iter().any(|k| k.1 != handle) {
+            self.warn(
+                "motion LightSource handles",
+                span,
+                "the keys of LightSource in a motion block give different light handles; they must give the \
+                 same one: its first key is used",
+            );
+            return;
+        }
+        let named = keys.into_iter().map(|(n, _, p)| (n, p)).collect();
+        let Some(keys) = self.shader_keys("LightSource", times, named, span) else {
+            return;
+        };
+        let Some(&index) = self.light_handles.get(&handle) else {
+            return;
+        };
+        let lk = LightKeys {
+            keys,
+            to_camera: self.light_space(),
+        };
+        self.lights[index] = lk.at(self.options.shutter.0);
+        self.light_keys[index] = Some(Arc::new(lk));
+        self.moving_lights = true;
+        self.light_cache = None;
+    }
+
+    /// Forgets the moving lights (a new world).
+    fn clear_light_keys(&mut self) {
+        self.light_keys.clear();
+        self.moving_lights = false;
+        self.light_cache = None;
+    }
+
+    /// Whether a primitive with these attributes is lit by a moving light: one of its lights on moves and
+    /// its surface reads lights. False at once in a world without a moving light.
+    pub(super) fn lit_by_moving(&self, a: &Attributes) -> bool {
+        self.moving_lights
+            && a.surface.uses_lights()
+            && a.lights
+                .iter()
+                .any(|&i| matches!(self.light_keys.get(i), Some(Some(_))))
+    }
+
+    /// The lights `on` at each of `times` (every light on, the moving ones at that time, in the order of
+    /// `on`), or None when they are the same at every time. Consecutive primitives with the same lights and
+    /// times share one list.
+    fn lights_over(&mut self, on: &Arc<[usize]>, times: &[f64]) -> Option<Arc<[Vec<Light>]>> {
+        if let Some((l, t, v)) = &self.light_cache {
+            if (Arc::ptr_eq(l, on) || **l == **on) && t == times {
+                return v.clone();
+            }
+        }
+        let at: Vec<Vec<Light>> = times
+            .iter()
+            .map(|&t| {
+                on.iter()
+                    .filter_map(|&i| match self.light_keys.get(i) {
+                        Some(Some(k)) => Some(k.at(t)),
+                        _ => self.lights.get(i).cloned(),
+                    })
+                    .collect()
+            })
+            .collect();
+        let v = at.iter().any(|l| *l != at[0]).then(|| Arc::from(at));
+        self.light_cache = Some((on.clone(), times.to_vec(), v.clone()));
+        v
+    }
+
     /// The current transformation as keys (one when static).
     pub(super) fn xform_keys(&self) -> Vec<(f64, M4)> {
         match &self.ctm_keys {
@@ -674,10 +786,12 @@ impl State {
         let ok = attrs.opacity_keys.clone().filter(|_| vars.os.is_none());
         let sk = attrs.surface_keys.clone();
         let vk = attrs.atmosphere_keys.clone();
-        // Shaded at shutter open: the attributes carry the colours and shaders there.
+        // Moving lights among its lights on (the scene's lights are those at shutter open).
+        let lit = self.lit_by_moving(&attrs);
+        // Shaded at shutter open: the attributes carry the colours and shaders there (a copy of them only then).
         let mut attrs = attrs;
-        let shading = ck.is_some() || ok.is_some() || sk.is_some() || vk.is_some();
-        if shading {
+        let keyed = ck.is_some() || ok.is_some() || sk.is_some() || vk.is_some();
+        if keyed {
             let a = Arc::make_mut(&mut attrs);
             if let Some(k) = &ck {
                 a.color = value_at(k, open, lerp_rgb);
@@ -692,6 +806,7 @@ impl State {
                 a.atmosphere = Some(value_at(k, open, Volume::lerp));
             }
         }
+        let shading = keyed || lit;
         if close <= open || (!deforms && !shading && xforms.len() <= 1) {
             let m = keys_at(xforms, open);
             self.prims
@@ -705,6 +820,15 @@ impl State {
             .flat_map(|k| k.iter().map(|k| k.0));
         let shader_times = sk.iter().flat_map(|k| k.iter().map(|k| k.0));
         let volume_times = vk.iter().flat_map(|k| k.iter().map(|k| k.0));
+        let light_times: Vec<f64> = if lit {
+            let keys = attrs
+                .lights
+                .iter()
+                .filter_map(|&i| self.light_keys.get(i)?.as_ref());
+            keys.flat_map(|k| k.keys.iter().map(|k| k.0)).collect()
+        } else {
+            Vec::new()
+        };
         times.extend(
             stimes
                 .iter()
@@ -713,6 +837,7 @@ impl State {
                 .chain(rgb_times)
                 .chain(shader_times)
                 .chain(volume_times)
+                .chain(light_times)
                 .filter(|&t| t > open && t < close),
         );
         times.sort_by(f64::total_cmp);
@@ -733,7 +858,17 @@ impl State {
         let os = over(ok, &times, lerp_rgb);
         let surfaces = over(sk, &times, Surface::lerp);
         let atmospheres = over(vk, &times, Volume::lerp);
-        let shading = cs.is_some() || os.is_some() || surfaces.is_some() || atmospheres.is_some();
+        let lights = if lit {
+            let on = attrs.lights.clone();
+            self.lights_over(&on, &times)
+        } else {
+            None
+        };
+        let shading = cs.is_some()
+            || os.is_some()
+            || surfaces.is_some()
+            || atmospheres.is_some()
+            || lights.is_some();
         let moves = deforms || shading || to_camera.iter().any(|m| *m != to_camera[0]);
         let mut p = Primitive::new(shape_at(open), Arc::new(to_camera[0]), attrs, vars);
         if moves {
@@ -743,6 +878,7 @@ impl State {
                 os,
                 surfaces,
                 atmospheres,
+                lights,
                 times,
                 to_camera,
             }));
@@ -777,6 +913,7 @@ impl State {
                 self.active = self.frame_filter.is_none_or(|n| n == number);
                 self.prims.clear();
                 self.lights.clear();
+                self.clear_light_keys();
                 self.light_handles.clear();
             }
             Request::WorldEnd(_) => {
@@ -784,6 +921,7 @@ impl State {
                 self.pop();
                 let prims = std::mem::take(&mut self.prims);
                 let lights = std::mem::take(&mut self.lights);
+                self.clear_light_keys();
                 self.objects.clear();
                 if self.active {
                     return Some(self.scene(prims, lights));
@@ -1011,6 +1149,7 @@ impl State {
                     color_kind: true,
                     surfaces: Vec::new(),
                     atmospheres: Vec::new(),
+                    lights: Vec::new(),
                     span,
                 });
             }
@@ -1211,7 +1350,8 @@ impl State {
                 if let Some(o) = self.objects.get(&x.handle).cloned() {
                     if self.active {
                         for (make, rel, attrs, vars) in &o.prims {
-                            if attrs.moving_shading() && self.ctm_keys.is_none() {
+                            let moving = attrs.moving_shading() || self.lit_by_moving(attrs);
+                            if moving && self.ctm_keys.is_none() {
                                 let xf = [(0.0, rel.mul(&self.ctm))];
                                 let shapes = [(0.0, make.clone())];
                                 self.push_prim(&shapes, &xf, attrs.clone(), vars.clone());
@@ -1615,15 +1755,51 @@ impl State {
         });
     }
 
+    /// A LightSource outside a motion block (or the first key of one): the light, on from here.
     fn light(&mut self, name: &rib_ast::RString, handle: &Handle, params: &ParamList, span: Span) {
+        if let Some(p) = self.light_params(name, params, span) {
+            self.add_light(handle, &p);
+        }
+    }
+
+    /// A light made from its parameters in the current coordinate system, on from here.
+    fn add_light(&mut self, handle: &Handle, p: &LightParams) {
+        let light = p.light(&self.light_space());
+        let index = self.lights.len();
+        self.lights.push(light);
+        self.light_keys.push(None);
+        self.light_handles.insert(handle.clone(), index);
+        let a = self.attrs_mut();
+        let mut l = a.lights.to_vec();
+        l.push(index);
+        l.sort_unstable();
+        a.lights = l.into();
+    }
+
+    /// The transformation of a light's `from` and `to` to camera space: the current one. A light in a moving
+    /// coordinate system lights the scene as it is at shutter open, where the scene is shaded (RENDER-NOTES
+    /// §1.10).
+    fn light_space(&self) -> M4 {
+        match &self.ctm_keys {
+            Some(k) => keys_at(k, self.options.shutter.0),
+            None => self.ctm,
+        }
+    }
+
+    /// A LightSource's parameters (RISpec Appendix A defaults); None for a light that casts nothing (a name
+    /// not built in and not like one), with one warning a name.
+    fn light_params(
+        &mut self,
+        name: &rib_ast::RString,
+        params: &ParamList,
+        span: Span,
+    ) -> Option<LightParams> {
         let n = name.to_string_lossy().into_owned();
         let nrgb = self.options.nrgb.clone();
         let res = Resolved {
             params,
             nrgb: nrgb.as_deref(),
         };
-        let intensity = res.float("intensity").unwrap_or(1.0);
-        let lc = res.color("lightcolor").unwrap_or([1.0; 3]);
         let point = |p: &str, d: V3| {
             params
                 .get(p)
@@ -1631,14 +1807,6 @@ impl State {
                 .filter(|v| v.len() >= 3)
                 .map_or(d, |v| v3(f(v[0]), f(v[1]), f(v[2])))
         };
-        // A light in a moving coordinate system lights the scene as it is at shutter open, where the scene is
-        // shaded (RENDER-NOTES §1.10).
-        let m = match &self.ctm_keys {
-            Some(k) => keys_at(k, self.options.shutter.0),
-            None => self.ctm,
-        };
-        let from = m.point(point("from", v3(0.0, 0.0, 0.0)));
-        let to = m.point(point("to", v3(0.0, 0.0, 1.0)));
         // Names we do not know: a documented guess from the name, with one warning.
         let base = match n.as_str() {
             "ambientlight" | "distantlight" | "pointlight" | "spotlight" => n.as_str(),
@@ -1658,34 +1826,23 @@ impl State {
             };
             self.warn(&format!("light {n}"), span, msg);
         }
-        let kind = match base {
-            "ambientlight" => LightKind::Ambient,
-            "distantlight" => LightKind::Distant {
-                dir: (to - from).normalize(),
-            },
-            "pointlight" => LightKind::Point { from },
-            "spotlight" => {
-                let cone = res.float("coneangle").unwrap_or(30f64.to_radians());
-                let delta = res.float("conedeltaangle").unwrap_or(5f64.to_radians());
-                LightKind::Spot {
-                    from,
-                    axis: (to - from).normalize(),
-                    cos_outer: cone.cos(),
-                    cos_inner: (cone - delta).cos(),
-                    beam: res.float("beamdistribution").unwrap_or(2.0),
-                }
-            }
-            _ => return,
+        let base = match base {
+            "ambientlight" => Base::Ambient,
+            "distantlight" => Base::Distant,
+            "pointlight" => Base::Point,
+            "spotlight" => Base::Spot,
+            _ => return None,
         };
-        let color = [intensity * lc[0], intensity * lc[1], intensity * lc[2]];
-        let index = self.lights.len();
-        self.lights.push(Light { kind, color });
-        self.light_handles.insert(handle.clone(), index);
-        let a = self.attrs_mut();
-        let mut l = a.lights.to_vec();
-        l.push(index);
-        l.sort_unstable();
-        a.lights = l.into();
+        Some(LightParams {
+            base,
+            intensity: res.float("intensity").unwrap_or(1.0),
+            lightcolor: res.color("lightcolor").unwrap_or([1.0; 3]),
+            from: point("from", v3(0.0, 0.0, 0.0)),
+            to: point("to", v3(0.0, 0.0, 1.0)),
+            coneangle: res.float("coneangle").unwrap_or(30f64.to_radians()),
+            conedeltaangle: res.float("conedeltaangle").unwrap_or(5f64.to_radians()),
+            beamdistribution: res.float("beamdistribution").unwrap_or(2.0),
+        })
     }
 
     fn scene(&mut self, prims: Vec<Primitive>, lights: Vec<Light>) -> Scene {

@@ -294,8 +294,10 @@ impl State {
             obj.prims.push((make, rel, self.attrs.clone(), vars));
             return;
         }
-        if self.ctm_keys.is_some() || self.attrs.moving_shading() {
-            // A moving transformation, moving colours or shaders: a moving primitive (RENDER-NOTES §1.10).
+        if self.ctm_keys.is_some() || self.attrs.moving_shading() || self.lit_by_moving(&self.attrs)
+        {
+            // A moving transformation, moving colours, shaders or lights: a moving primitive (RENDER-NOTES
+            // §1.10).
             let xforms = self.xform_keys();
             self.push_prim(&[(0.0, make)], &xforms, self.attrs.clone(), vars);
             return;
