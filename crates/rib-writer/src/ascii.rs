@@ -345,37 +345,57 @@ impl<W: Write> AsciiWriter<W> {
         if (self.replaying && self.replay < self.marks.len()) || self.opts.precision.is_some() {
             return self.floats_general(sep, v, as_real);
         }
-        // The hot loop (real arrays are most of a RIB file): `tok` without the replay and precision cases.
+        // The hot loop (real arrays are most of a RIB file): `tok` without the replay and precision cases, on
+        // the buffers taken out of `self` so that their lengths stay in registers.
         let last = v.len() - 1;
-        self.buf.reserve(v.len() * 16 + 2);
+        let mut buf = std::mem::take(&mut self.buf);
+        let mut marks = std::mem::take(&mut self.marks);
+        // A number takes at most 24 bytes with its separator and bracket.
+        buf.reserve(v.len() * 24 + 2);
+        let replaying = self.replaying;
+        if !replaying {
+            marks.reserve(v.len());
+        }
+        let rs = self.req_start;
         let mut limit = self.line_start + self.opts.width - self.extra.min(self.opts.width);
+        let mut finite = true;
         for (i, &x) in v.iter().enumerate() {
-            self.non_finite |= !x.is_finite();
-            let t0 = self.buf.len();
+            finite &= x.is_finite();
+            let t0 = buf.len();
             let sep_i = sep || i > 0;
             if sep_i {
-                self.buf.push(b' ');
+                buf.push(b' ');
             }
-            let s = self.buf.len();
+            let s = buf.len();
             if i == 0 {
-                self.buf.push(b'[');
+                buf.push(b'[');
             }
             match as_int(x) {
-                Some(n) if !as_real => put_int(&mut self.buf, n),
-                _ => put_real(&mut self.buf, x),
+                Some(n) if !as_real => put_int(&mut buf, n),
+                _ => put_real(&mut buf, x),
             }
             if i == last {
-                self.buf.push(b']');
+                buf.push(b']');
             }
-            if !self.replaying {
-                self.marks
-                    .push((s - self.req_start, self.buf.len() - self.req_start));
+            if !replaying {
+                marks.push((s - rs, buf.len() - rs));
             }
-            if self.buf.len() > limit {
-                self.overflow(t0, sep_i)?;
+            if buf.len() > limit {
+                self.buf = buf;
+                self.marks = marks;
+                let r = self.overflow(t0, sep_i);
+                if r.is_err() {
+                    self.non_finite |= !finite;
+                    return r;
+                }
+                buf = std::mem::take(&mut self.buf);
+                marks = std::mem::take(&mut self.marks);
                 limit = self.line_start + self.opts.width - self.extra.min(self.opts.width);
             }
         }
+        self.buf = buf;
+        self.marks = marks;
+        self.non_finite |= !finite;
         Ok(())
     }
 
