@@ -81,6 +81,12 @@ enum Deny {
     Warnings,
 }
 
+/// mimalloc: `rib fmt` frees each batch of requests long after allocating it (after the formatting threads
+/// are done with it), which glibc's small per-size caches do not hold; measured on gen_big 200000, two cores:
+/// the parsing thread's instructions 322M -> 289M (callgrind, 120k requests), fmt 171 -> 155 ms.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let stdout = io::stdout();

@@ -7,6 +7,10 @@ use divan::Bencher;
 use rib_lexer::Parser;
 use std::sync::OnceLock;
 
+/// The allocator of the `rib` binary, so that these figures are what `rib json` and `rib fmt` do.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[path = "common/input.rs"]
 mod input;
 use input::input;

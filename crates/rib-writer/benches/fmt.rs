@@ -10,6 +10,10 @@ use rib_writer::{Encoding, Format, RibWriter};
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+/// The allocator of the `rib` binary, so that these figures are what `rib fmt` does.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn input() -> Option<&'static [u8]> {
     static DATA: OnceLock<Option<Vec<u8>>> = OnceLock::new();
     DATA.get_or_init(|| {

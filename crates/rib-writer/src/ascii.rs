@@ -90,6 +90,24 @@ pub struct AsciiWriter<W: Write> {
     replay: usize,
     /// Whether a request was written (or the stream is printed in pieces and this is not the first).
     wrote: bool,
+    /// Hand the buffer to `out` once it holds this much (never, for [`AsciiWriter::in_memory`]).
+    flush_at: usize,
+}
+
+impl AsciiWriter<io::Sink> {
+    /// A writer that keeps everything in its buffer, for [`AsciiWriter::into_buffer`] (no copy into a second
+    /// vector: the formatting threads hand their text over this way).
+    pub fn in_memory(opts: AsciiOptions, capacity: usize) -> Self {
+        let mut w = AsciiWriter::new(io::sink(), opts);
+        w.buf = Vec::with_capacity(capacity);
+        w.flush_at = usize::MAX;
+        w
+    }
+
+    /// The text written so far.
+    pub fn into_buffer(self) -> Vec<u8> {
+        self.buf
+    }
 }
 
 impl<W: Write> AsciiWriter<W> {
@@ -111,6 +129,7 @@ impl<W: Write> AsciiWriter<W> {
             replaying: false,
             replay: 0,
             wrote: false,
+            flush_at: FLUSH_AT,
         }
     }
 
@@ -148,7 +167,7 @@ impl<W: Write> AsciiWriter<W> {
         }
         self.depth = after;
         self.wrote = true;
-        if self.buf.len() >= FLUSH_AT {
+        if self.buf.len() >= self.flush_at {
             self.flush_buf()?;
         }
         Ok(())

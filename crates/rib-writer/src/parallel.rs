@@ -15,10 +15,15 @@ use std::io::{self, Write};
 use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
-/// Requests a batch.
-const BATCH: usize = 512;
+/// Requests a batch: at most this many, and a batch is sent once its requests span this many input bytes
+/// (so that a batch's memory stays near a megabyte whatever its requests). gen_big 200000 on two cores:
+/// 2048 a batch 155 ms, 512 a batch 171 ms (fewer hand-overs, each of which wakes a thread).
+const BATCH: usize = 2048;
+const BATCH_BYTES: u64 = 1 << 20;
 /// Batches queued per thread.
 const AHEAD: usize = 2;
+/// Bytes reserved for a batch's ASCII text (it grows when a batch needs more).
+const OUT_CAPACITY: usize = 1 << 17;
 
 /// A request, or an empty line before the next one.
 enum Item {
@@ -69,7 +74,7 @@ impl Worker {
                         std::mem::take(w.get_mut())
                     }
                     None => {
-                        let mut w = AsciiWriter::new(Vec::new(), format.ascii);
+                        let mut w = AsciiWriter::in_memory(format.ascii, OUT_CAPACITY);
                         w.set_depth(job.depth);
                         for item in &job.requests {
                             let r = match item {
@@ -84,8 +89,7 @@ impl Worker {
                                 break;
                             }
                         }
-                        let _ = w.flush();
-                        std::mem::take(w.get_mut())
+                        w.into_buffer()
                     }
                 };
                 let requests = job.requests;
@@ -115,6 +119,8 @@ pub struct ParallelWriter<W: Write> {
     out: Sink<W>,
     workers: Vec<Worker>,
     batch: Vec<Item>,
+    /// Input bytes the requests of `batch` span.
+    batch_bytes: u64,
     /// Whether a request was queued (no empty line before the first).
     any: bool,
     /// Depth at the start of the batch being filled, and after its last request.
@@ -142,6 +148,7 @@ impl<W: Write> ParallelWriter<W> {
             out,
             workers: (0..threads).map(|_| Worker::spawn(*format)).collect(),
             batch: Vec::with_capacity(BATCH),
+            batch_bytes: 0,
             any: false,
             start_depth: 0,
             depth: 0,
@@ -158,9 +165,10 @@ impl<W: Write> ParallelWriter<W> {
             return Ok(());
         }
         self.depth = depths(self.depth, &r.value).1;
+        self.batch_bytes += r.span.len;
         self.batch.push(Item::Request(r));
         self.any = true;
-        if self.batch.len() >= BATCH {
+        if self.batch.len() >= BATCH || self.batch_bytes >= BATCH_BYTES {
             self.send()?;
         }
         Ok(())
@@ -178,6 +186,7 @@ impl<W: Write> ParallelWriter<W> {
             return Ok(());
         }
         let requests = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        self.batch_bytes = 0;
         let k = (self.sent % self.workers.len() as u64) as usize;
         // Write what is ready first, so that the threads never wait on a full queue of results.
         while self.written < self.sent {

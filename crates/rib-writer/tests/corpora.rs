@@ -149,15 +149,42 @@ fn formats_read_back_the_same_and_fmt_is_idempotent() {
 }
 
 fn write_parallel(reqs: &[Request], format: &Format) -> Vec<u8> {
+    write_parallel_spanning(reqs, format, 0)
+}
+
+/// Through the threaded writer, each request said to span `len` input bytes (batches end at a megabyte).
+fn write_parallel_spanning(reqs: &[Request], format: &Format, len: u64) -> Vec<u8> {
     let mut w = rib_writer::ParallelWriter::new(Vec::new(), format);
     for r in reqs {
         w.request(rib_ast::Spanned {
             value: r.clone(),
-            span: rib_ast::Span::default(),
+            span: rib_ast::Span::new(0, len),
         })
         .unwrap();
     }
     w.finish().map_err(|(_, e)| e.to_string()).unwrap()
+}
+
+/// Batches cut by the bytes their requests span (here every two or three requests) join into the same text.
+#[test]
+fn batches_cut_by_size_write_the_same_bytes() {
+    let mut text = String::from("FrameBegin 1\nWorldBegin\n");
+    for i in 0..400 {
+        text.push_str(&format!(
+            "AttributeBegin\nTranslate {i} 0 0\nSphere 1 -1 1 360\nAttributeEnd\n"
+        ));
+    }
+    text.push_str("WorldEnd\nFrameEnd\n");
+    let reqs = requests(text.as_bytes());
+    let plain = write(&reqs, &Format::default());
+    assert_eq!(
+        write_parallel_spanning(&reqs, &Format::default(), 400 << 10),
+        plain
+    );
+    assert_eq!(
+        write_parallel_spanning(&reqs, &Format::default(), 1 << 30),
+        plain
+    );
 }
 
 /// The threaded writer writes the same bytes as the plain one, across many batches and nesting that spans
