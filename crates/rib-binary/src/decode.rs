@@ -324,6 +324,14 @@ pub fn float_values(payload: &[u8]) -> impl ExactSizeIterator<Item = f32> + '_ {
 
 /// Appends the values of a [`BinToken::FloatArray`] payload to `out`.
 pub fn decode_floats_into(payload: &[u8], out: &mut Vec<f32>) {
-    out.reserve(payload.len() / 4);
-    out.extend(float_values(payload));
+    let n = payload.len() / 4;
+    out.reserve(n);
+    // A plain loop over the spare capacity, which the compiler turns into byte shuffles of several values at
+    // once (the iterator with `extend` went one value at a time).
+    let spare = &mut out.spare_capacity_mut()[..n];
+    for (o, c) in spare.iter_mut().zip(payload.chunks_exact(4)) {
+        o.write(f32::from_bits(u32::from_be_bytes([c[0], c[1], c[2], c[3]])));
+    }
+    // SAFETY: the loop wrote the first `n` spare elements (`chunks_exact(4)` of `payload` yields `n` chunks).
+    unsafe { out.set_len(out.len() + n) };
 }

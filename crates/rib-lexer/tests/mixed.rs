@@ -192,3 +192,54 @@ fn the_0377_byte_ends_the_stream() {
     let items = parse_bytes(b"WorldBegin\n\xff");
     assert_eq!(items.len(), 1, "{items:?}");
 }
+
+/// Hands out its bytes a few at a time (1 to 7 a read), so that binary tokens are cut by the window's end.
+struct Trickle<'a> {
+    data: &'a [u8],
+    n: usize,
+}
+
+impl std::io::Read for Trickle<'_> {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        self.n = self.n % 7 + 1;
+        let k = self.n.min(out.len()).min(self.data.len());
+        out[..k].copy_from_slice(&self.data[..k]);
+        self.data = &self.data[k..];
+        Ok(k)
+    }
+}
+
+/// The lexer's fast path for whole tokens (request and string references, float arrays with a 1-byte count,
+/// short strings) and the general decoder for tokens cut by the window give the same requests and spans.
+#[test]
+fn binary_tokens_cut_by_the_window_read_the_same() {
+    let mut text =
+        String::from("Option \"searchpath\" \"shader\" [\"a-rather-long-path/that/is/long:@\"]\n");
+    for i in 0..40 {
+        let p: Vec<String> = (0..3 * (i * 7 % 90 + 1))
+            .map(|k| format!("{}.5", k + i))
+            .collect();
+        text.push_str(&format!(
+            "AttributeBegin\nColor [0.{i} 0.5 1]\nSurface \"plastic\" \"Kd\" {i}.25 \"s{i}\" \"{}\"\n\
+             Polygon \"P\" [{}]\nAttributeEnd\n",
+            "x".repeat(i * 3),
+            p.join(" ")
+        ));
+    }
+    let mut enc = rib_binary::Encoder::new();
+    for item in parse_bytes(text.as_bytes()) {
+        enc.request(&item.unwrap().value).unwrap();
+    }
+    let bin = enc.into_output();
+    let whole = parse_bytes(&bin);
+    assert_eq!(whole.len(), 40 * 5 + 1);
+    let cut: Vec<_> = rib_lexer::Parser::new(Trickle { data: &bin, n: 0 }).collect();
+    assert_eq!(cut, whole);
+    assert_eq!(
+        whole
+            .into_iter()
+            .map(|i| i.unwrap().value)
+            .collect::<Vec<_>>(),
+        requests(text.as_bytes())
+    );
+}
