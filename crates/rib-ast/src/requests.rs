@@ -271,7 +271,7 @@ define_requests! {
     Imager = "Imager" (name: Str) [] PL, OPTION, None, [OPTION];
     Quantize = "Quantize" (type_: Str, one: Int, min: Int, max: Int, ditheramplitude: Float) []
         NoPL, OPTION, None, [OPTION];
-    Display = "Display" (name: Str, type_: Str, mode: Str) [] PL, OPTION, None, [OPTION];
+    Display = "Display" (name: Str, type_: Str, mode: Str) [] PL, OPTION, None, [OPTION] Boxed;
     Hider = "Hider" (type_: Str) [] PL, OPTION, None, [OPTION];
     ColorSamples = "ColorSamples" (nrgb: Floats, rgbn: Floats) [] NoPL, OPTION, None, [OPTION];
     RelativeDetail = "RelativeDetail" (relativedetail: Float) [] NoPL, OPTION, None, [OPTION];
@@ -283,8 +283,8 @@ define_requests! {
     Opacity = "Opacity" (color: LooseFloats) [] NoPL, ATTRIBUTE, None, [MOTION];
     TextureCoordinates = "TextureCoordinates" (s1: GroupFloat, t1: GroupFloat, s2: GroupFloat, t2: GroupFloat,
         s3: GroupFloat, t3: GroupFloat, s4: GroupFloat, t4: GroupFloat) [] NoPL, ATTRIBUTE, None, [];
-    LightSource = "LightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION];
-    AreaLightSource = "AreaLightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION];
+    LightSource = "LightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION] Boxed;
+    AreaLightSource = "AreaLightSource" (name: Str, handle: Handle) [] PL, LIGHT, None, [MOTION] Boxed;
     Illuminate = "Illuminate" (light: Handle, onoff: Int) [] NoPL, ATTRIBUTE, None, [];
     Surface = "Surface" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
     Displacement = "Displacement" (name: Str) [] PL, ATTRIBUTE, None, [MOTION];
@@ -327,7 +327,7 @@ define_requests! {
     Polygon = "Polygon" () [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
     GeneralPolygon = "GeneralPolygon" (nvertices: Ints) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
     PointsPolygons = "PointsPolygons" (nvertices: Ints, vertices: Ints) [] PL, GEOMETRY, None,
-        [PRIMITIVE MOTION];
+        [PRIMITIVE MOTION] Boxed;
     PointsGeneralPolygons = "PointsGeneralPolygons" (nloops: Ints, nvertices: Ints, vertices: Ints) []
         PL, GEOMETRY, None, [PRIMITIVE MOTION] Boxed;
     Patch = "Patch" (type_: Str) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
@@ -356,15 +356,15 @@ define_requests! {
     Torus = "Torus" (majorradius: GroupFloat, minorradius: GroupFloat, phimin: GroupFloat, phimax: GroupFloat,
         thetamax: GroupFloat) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
     Points = "Points" () [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
-    Curves = "Curves" (type_: Str, nvertices: Ints, wrap: Str) [] PL, GEOMETRY, None, [PRIMITIVE MOTION];
+    Curves = "Curves" (type_: Str, nvertices: Ints, wrap: Str) [] PL, GEOMETRY, None, [PRIMITIVE MOTION] Boxed;
     // `[code]` comes before the floats, against RISpec's typo (§8 item 11); strings may be left out (§8 item 9).
     Blobby = "Blobby" (nleaf: Int, code: Ints, floats: Floats) [strings: Strs] PL, GEOMETRY, None,
         [PRIMITIVE MOTION] Boxed;
-    Procedural = "Procedural" (subdivfunc: Str, args: Strs, bound: Bound) [] NoPL, GEOMETRY, None, [PRIMITIVE];
+    Procedural = "Procedural" (subdivfunc: Str, args: Strs, bound: Bound) [] NoPL, GEOMETRY, None, [PRIMITIVE] Boxed;
     Procedural2 = "Procedural2" (subdivfunc: Str, boundfunc: Str) [] PL, GEOMETRY, None, [PRIMITIVE EXTENSION];
     Geometry = "Geometry" (type_: Str) [] PL, GEOMETRY, None, [PRIMITIVE];
     Volume = "Volume" (type_: Str, bound: Bound, dimensions: Ints) [] PL, GEOMETRY, None,
-        [PRIMITIVE EXTENSION];
+        [PRIMITIVE EXTENSION] Boxed;
     SolidBegin = "SolidBegin" (operation: Str) [] NoPL, GEOMETRY, Begin(Solid), [];
     SolidEnd = "SolidEnd" () [] NoPL, S, End(Solid), [];
     // Parameter lists on objects are PRMan's (RifFilter v11).
@@ -382,16 +382,16 @@ define_requests! {
         swidth: Float, twidth: Float) [] PL, OPTION, None, [] Boxed;
     MakeCubeFaceEnvironment = "MakeCubeFaceEnvironment" (px: Str, nx: Str, py: Str, ny: Str, pz: Str, nz: Str,
         texturename: Str, fov: Float, filter: Str, swidth: Float, twidth: Float) [] PL, OPTION, None, [] Boxed;
-    MakeShadow = "MakeShadow" (picturename: Str, texturename: Str) [] PL, OPTION, None, [];
-    MakeOcclusion = "MakeOcclusion" (picturenames: Strs, shadowname: Str) [] PL, OPTION, None, [EXTENSION];
-    MakeBrickMap = "MakeBrickMap" (ptcnames: Strs, bkmname: Str) [] PL, OPTION, None, [EXTENSION];
+    MakeShadow = "MakeShadow" (picturename: Str, texturename: Str) [] PL, OPTION, None, [] Boxed;
+    MakeOcclusion = "MakeOcclusion" (picturenames: Strs, shadowname: Str) [] PL, OPTION, None, [EXTENSION] Boxed;
+    MakeBrickMap = "MakeBrickMap" (ptcnames: Strs, bkmname: Str) [] PL, OPTION, None, [EXTENSION] Boxed;
     ErrorHandler = "ErrorHandler" (handler: Str) [] NoPL, ANY, None, [];
     ReadArchive = "ReadArchive" (filename: Str) [] PL, ANY, None, [];
     // RIB form: `#text` (type "comment") and `##text` (type "structure") lines (§1.2).
     ArchiveRecord = "ArchiveRecord" (type_: Str, text: Str) [] NoPL, ANY, None, [NO_BINDING];
     Deformation = "Deformation" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
     // PRMan extensions (§3.4).
-    Resource = "Resource" (handle: Str, type_: Str) [] PL, ANY, None, [EXTENSION];
+    Resource = "Resource" (handle: Str, type_: Str) [] PL, ANY, None, [EXTENSION] Boxed;
     ResourceBegin = "ResourceBegin" () [] NoPL, ANY, Begin(Resource), [EXTENSION];
     ResourceEnd = "ResourceEnd" () [] NoPL, ANY, End(Resource), [EXTENSION];
     ArchiveBegin = "ArchiveBegin" (name: Str) [] PL, ANY, Begin(Archive), [EXTENSION];
@@ -406,21 +406,21 @@ define_requests! {
     PixelFidelity = "PixelFidelity" (variation: Float) [] NoPL, OPTION, None, [OPTION EXTENSION];
     VolumePixelSamples = "VolumePixelSamples" (xsamples: Float, ysamples: Float) [] NoPL, OPTION, None,
         [OPTION EXTENSION];
-    Integrator = "Integrator" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
-    DisplayFilter = "DisplayFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
-    SampleFilter = "SampleFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION];
-    Shader = "Shader" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
-    Bxdf = "Bxdf" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
-    Pattern = "Pattern" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
-    Light = "Light" (name: Str, handle: Str) [] PL, LIGHT, None, [EXTENSION];
-    LightFilter = "LightFilter" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
-    Displace = "Displace" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    Integrator = "Integrator" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION] Boxed;
+    DisplayFilter = "DisplayFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION] Boxed;
+    SampleFilter = "SampleFilter" (name: Str, handle: Str) [] PL, OPTION, None, [OPTION EXTENSION] Boxed;
+    Shader = "Shader" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
+    Bxdf = "Bxdf" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
+    Pattern = "Pattern" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
+    Light = "Light" (name: Str, handle: Str) [] PL, LIGHT, None, [EXTENSION] Boxed;
+    LightFilter = "LightFilter" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
+    Displace = "Displace" (name: Str, handle: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
     EnableLightFilter = "EnableLightFilter" (light: Handle, filter: Str, onoff: Int) [] NoPL, ATTRIBUTE, None,
         [EXTENSION];
     VPSurface = "VPSurface" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
     VPInterior = "VPInterior" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
     VPAtmosphere = "VPAtmosphere" (name: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
-    ShaderLayer = "ShaderLayer" (type_: Str, name: Str, layername: Str) [] PL, ATTRIBUTE, None, [EXTENSION];
+    ShaderLayer = "ShaderLayer" (type_: Str, name: Str, layername: Str) [] PL, ATTRIBUTE, None, [EXTENSION] Boxed;
     ConnectShaderLayers = "ConnectShaderLayers" (type_: Str, layer1: Str, variable1: Str, layer2: Str,
         variable2: Str) [] NoPL, ATTRIBUTE, None, [EXTENSION] Boxed;
     GeometricRepresentation = "GeometricRepresentation" (type_: Str) [] NoPL, ATTRIBUTE, None, [EXTENSION];
