@@ -7,6 +7,7 @@ use rib_ast::{
     lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, Handle, Param,
     ParamList, RString, Request, RequestId, RequestSpec, Span, Spanned, UnknownRequest, Value,
 };
+use rib_binary::RequestName;
 use std::collections::VecDeque;
 use std::fmt;
 use std::io::{self, Read};
@@ -386,6 +387,10 @@ impl<R: Read> Parser<R> {
         if self.ended {
             return None;
         }
+        if let Some((start, id)) = self.binary_request() {
+            let result = self.parse_known(id.spec());
+            return self.finish_item(start, Some(id), result);
+        }
         match self.peek_raw() {
             TokenKind::Eof => return self.pending.pop_front(),
             TokenKind::EndOfStream => return self.end_of_stream(),
@@ -428,6 +433,18 @@ impl<R: Read> Parser<R> {
                 self.parse_unknown(name)
             }
         };
+        self.finish_item(start, id, result)
+    }
+
+    /// A request read (or not) after its name at `start`: the item, with the warnings and trailing error it
+    /// brought queued around it.
+    #[inline(always)]
+    fn finish_item(
+        &mut self,
+        start: Span,
+        id: Option<RequestId>,
+        result: Result<Request, Failure>,
+    ) -> Option<Item> {
         let item = match result {
             // The common case first, built straight into the return value.
             Ok(value) if self.trailing.is_none() && self.warnings.is_empty() => {
@@ -481,6 +498,37 @@ impl<R: Read> Parser<R> {
             self.pending.push_front(Err(w));
         }
         self.pending.pop_front()
+    }
+
+    /// A binary request reference (0246) to a defined request of the table, straight from the window (RIB-FACTS
+    /// §2.2): its span and request, consumed. Anything else is left to the token path.
+    #[inline(always)]
+    fn binary_request(&mut self) -> Option<(Span, RequestId)> {
+        if self.peeked {
+            return None;
+        }
+        let p = self.pos;
+        let window = &self.buf[..self.filled];
+        if *window.get(p)? != 0xa6 {
+            return None;
+        }
+        let RequestName::Known(id) = self.lex.defs.request(*window.get(p + 1)?).ok()? else {
+            return None;
+        };
+        let id = *id;
+        let offset = self.base + p as u64;
+        self.pos = p + 2;
+        self.last_end = offset + 2;
+        // Binary tokens are placed by byte offset (line 0), as the lexer places them.
+        Some((Span::new(offset, 2), id))
+    }
+
+    /// Whether the window holds, unpeeked, a binary reference to a defined request: the next request starts
+    /// there (what `peek` would say, without making the token).
+    #[inline(always)]
+    fn at_binary_request(&self) -> bool {
+        !self.peeked
+            && matches!(self.buf[..self.filled].get(self.pos..self.pos + 2), Some(&[0xa6, c]) if self.lex.defs.request(c).is_ok())
     }
 
     /// Skips tokens up to the next request name (comments are kept).
@@ -640,6 +688,11 @@ impl<R: Read> Parser<R> {
 
     /// One positional argument other than a group of floats.
     fn arg(&mut self, spec: &RequestSpec, a: &ArgSpec) -> Result<Arg, Failure> {
+        if matches!(a.ty, ArgType::Floats | ArgType::LooseFloats) {
+            if let Some(v) = self.binary_float_arg() {
+                return Ok(Arg::Floats(v));
+            }
+        }
         let k = self.peek();
         let arg = match (a.ty, k) {
             (ArgType::Str, TokenKind::Str) => Arg::Str(self.take_string()),
@@ -1004,6 +1057,19 @@ impl<R: Read> Parser<R> {
     fn params(&mut self, spec: &RequestSpec) -> Result<ParamList, Failure> {
         let mut list = Vec::new();
         loop {
+            if !self.peeked
+                && self.buf[..self.filled]
+                    .get(self.pos)
+                    .is_some_and(|&b| b >= 0x90)
+            {
+                if let Some(p) = self.binary_param() {
+                    list.push(p);
+                    continue;
+                }
+                if self.at_binary_request() {
+                    break;
+                }
+            }
             match self.peek() {
                 k if k.ends_request() => break,
                 TokenKind::Str => {
@@ -1047,6 +1113,56 @@ impl<R: Read> Parser<R> {
             }
         }
         Ok(ParamList(list))
+    }
+
+    /// The binary counterpart of [`Lexer::number_run`]: a parameter of binary tokens straight from the window
+    /// (RIB-FACTS §2.2), a string reference (0317, 0320) or short string (0220-0237) and then a float array
+    /// (0310-0313), both whole in the window, without the token round trips. Anything else (ASCII, other
+    /// values, a token the window cuts, an undefined reference, a count over the limit) is left to the
+    /// general path, which reads the same parameter or reports it.
+    #[inline(always)]
+    fn binary_param(&mut self) -> Option<Param> {
+        let buf = &self.buf[..self.filled];
+        let p = self.pos;
+        let &b = buf.get(p)?;
+        let (name, at): (&[u8], usize) = match b {
+            0xcf => {
+                let n = u16::from(*buf.get(p + 1)?);
+                (self.lex.defs.string(n).ok()?.as_bytes(), p + 2)
+            }
+            0xd0 => {
+                let n = u16::from_be_bytes([*buf.get(p + 1)?, *buf.get(p + 2)?]);
+                (self.lex.defs.string(n).ok()?.as_bytes(), p + 3)
+            }
+            0x90..=0x9f => {
+                let e = p + 1 + usize::from(b - 0x90);
+                (buf.get(p + 1..e)?, e)
+            }
+            _ => return None,
+        };
+        let (floats, end) = binary_floats(buf, at)?;
+        let token = RString::new(name);
+        let decl = Declaration::parse_inline(token.as_bytes()).ok().flatten();
+        self.pos = end;
+        self.last_end = self.base + end as u64;
+        Some(Param {
+            token,
+            decl,
+            value: Value::Floats(floats),
+        })
+    }
+
+    /// A binary float array (0310-0313) whole in the window at the current position, consumed: what the token
+    /// path makes of it as an argument of floats, without the token round trip.
+    #[inline(always)]
+    fn binary_float_arg(&mut self) -> Option<Vec<f32>> {
+        if self.peeked {
+            return None;
+        }
+        let (floats, end) = binary_floats(&self.buf[..self.filled], self.pos)?;
+        self.pos = end;
+        self.last_end = self.base + end as u64;
+        Some(floats)
     }
 
     /// A parameter value: a scalar or a bracketed array (§1.7 rule 6).
@@ -1123,6 +1239,9 @@ impl<R: Read> Parser<R> {
 
     /// The end of a request without a parameter list: the next token must start a request.
     fn end_of(&mut self, spec: &RequestSpec) -> Result<ParamList, Failure> {
+        if self.at_binary_request() {
+            return Ok(ParamList::new());
+        }
         match self.peek() {
             k if k.ends_request() => Ok(ParamList::new()),
             _ => {
@@ -1184,6 +1303,30 @@ impl<R: Read> Parser<R> {
             params: ParamList(params),
         }))
     }
+}
+
+/// The values of a binary float array (RIB-FACTS §2.2 0310-0313) at `buf[at]` and the index after it, when
+/// the whole array is in `buf` and within the size limit (else the token path reads or reports it).
+#[inline(always)]
+fn binary_floats(buf: &[u8], at: usize) -> Option<(Vec<f32>, usize)> {
+    let &c = buf.get(at)?;
+    if !(0xc8..=0xcb).contains(&c) {
+        return None;
+    }
+    let w = usize::from(c - 0xc8) + 1;
+    let count = buf
+        .get(at + 1..at + 1 + w)?
+        .iter()
+        .fold(0u64, |v, &x| (v << 8) | u64::from(x));
+    if count * 4 > rib_binary::MAX_TOKEN_BYTES {
+        return None;
+    }
+    let start = at + 1 + w;
+    let end = start + count as usize * 4;
+    let payload = buf.get(start..end)?;
+    let mut floats = Vec::with_capacity(count as usize);
+    rib_binary::decode_floats_into(payload, &mut floats);
+    Some((floats, end))
 }
 
 fn is_numeric(ty: ArgType) -> bool {

@@ -243,3 +243,95 @@ fn binary_tokens_cut_by_the_window_read_the_same() {
         requests(text.as_bytes())
     );
 }
+
+/// Hands out one byte a read: a token is never whole in the window before the parser asks for it, so every
+/// token takes the token path.
+struct OneByte<'a>(&'a [u8]);
+
+impl std::io::Read for OneByte<'_> {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        let Some((&b, rest)) = self.0.split_first() else {
+            return Ok(0);
+        };
+        if out.is_empty() {
+            return Ok(0);
+        }
+        out[0] = b;
+        self.0 = rest;
+        Ok(1)
+    }
+}
+
+/// The parser's window fast paths (a binary request reference, a binary string and float array as one
+/// parameter, a request ending at a binary reference) give the same items, errors and spans as the token
+/// path, on streams that mix them with ASCII, comments, undefined references and unknown requests.
+#[test]
+fn window_fast_paths_read_what_the_token_path_reads() {
+    let def = |code: u8, name: &[u8]| {
+        let mut v = vec![0o314, code, 0o220 + name.len() as u8];
+        v.extend(name);
+        v
+    };
+    let floats = |n: u8| {
+        let mut v = vec![0o310, n];
+        for k in 0..n {
+            v.extend((k as f32 * 0.5).to_be_bytes());
+        }
+        v
+    };
+    let mut s = Vec::new();
+    s.extend(def(1, b"Polygon"));
+    s.extend(def(2, b"AttributeBegin"));
+    s.extend(def(3, b"MyOwnRequest"));
+    s.extend(def(4, b"Color"));
+    s.extend(def(5, b"MotionBegin"));
+    s.extend(def(6, b"MotionEnd"));
+    s.extend([0o315, 0, 0o221, b'P', 0o315, 1, 0o222, b'C', b's']);
+    for round in 0..3u8 {
+        s.extend([0o246, 2]);
+        // Float arrays as positional arguments: Color, MotionBegin's times (then an ASCII Color).
+        s.extend([0o246, 4]);
+        s.extend(floats(3));
+        s.extend([0o246, 5]);
+        s.extend(floats(2));
+        s.extend([0o246, 4]);
+        s.extend(floats(3));
+        s.extend([0o246, 4]);
+        s.extend(floats(3));
+        s.extend([0o246, 6]);
+        s.extend(b"Color [1 0 0]\n");
+        // Polygon "P" [...] "Cs" [...] with string references, then with short strings.
+        s.extend([0o246, 1, 0o317, 0]);
+        s.extend(floats(12));
+        s.extend([0o317, 1]);
+        s.extend(floats(12));
+        s.extend([0o246, 1, 0o221, b'P']);
+        s.extend(floats(3 * (round + 1)));
+        // A comment between a request and its parameters, ASCII parameters, whitespace.
+        s.extend(b"\n# note\nPolygon \"P\" ");
+        s.extend(floats(9));
+        s.extend(b" \"Cs\" [1 2 3 4 5 6 7 8 9]\n");
+        // A request the table does not know, by binary reference and by name.
+        s.extend([0o246, 3, 0o317, 0]);
+        s.extend(floats(2));
+        s.extend(b"Unheard 1 2\n");
+        // A parameter value that is not a float array, then an undefined string and request reference.
+        s.extend([0o246, 1, 0o317, 0, 0o200, 7]);
+        s.extend([0o246, 1, 0o317, 9]);
+        s.extend(floats(3));
+        s.extend([0o246, 2, 0o246, 9, 0o246, 2]);
+        // A 2-byte string reference and count.
+        s.extend([0o316, 1, 0, 0o221, b'N', 0o246, 1, 0o320, 1, 0, 0o311, 0, 1]);
+        s.extend(1.5f32.to_be_bytes());
+    }
+    s.extend([0o246, 4, 0o310, 3, 0, 0]); // a Color cut by the end of the input
+    let fast = parse_bytes(&s);
+    let slow: Vec<_> = rib_lexer::Parser::new(OneByte(&s)).collect();
+    assert_eq!(fast, slow);
+    // Per round an undefined string reference and an undefined request code; then the cut array.
+    let errors = fast.iter().filter(|i| i.is_err()).count();
+    assert_eq!(errors, 7, "{fast:#?}");
+    // Per round 20 items: 18 requests (the one whose string reference is undefined is kept, its error
+    // after it) and the 2 errors; then the cut Polygon's error.
+    assert_eq!(fast.len(), 3 * 20 + 1, "{fast:#?}");
+}
