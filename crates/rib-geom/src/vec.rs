@@ -1,4 +1,4 @@
-//! A small f64 3-vector (the same fields as mini-render's `V3`, so adapters are field copies).
+//! A small f64 3-vector: the one `V3` of the workspace (mini-render re-exports it).
 
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -43,6 +43,9 @@ impl V3 {
     }
     pub fn max(self, o: V3) -> V3 {
         v3(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
+    }
+    pub fn lerp(self, o: V3, t: f64) -> V3 {
+        self + (o - self) * t
     }
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()

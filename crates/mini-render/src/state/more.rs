@@ -37,8 +37,7 @@ struct Adapter<S: Surface>(Arc<S>);
 
 impl<S: Surface> Shape for Adapter<S> {
     fn eval(&self, u: f64, v: f64) -> V3 {
-        let p = self.0.eval(u, v);
-        v3(p.x, p.y, p.z)
+        self.0.eval(u, v)
     }
 }
 
@@ -85,7 +84,7 @@ fn colour_param(class: Class, name: &str, data: &[f64]) -> Param {
 }
 
 /// The camera's position in object space: the point `ctm` takes to the origin (None when singular).
-fn eye_in_object(ctm: &M4) -> Option<rib_geom::V3> {
+fn eye_in_object(ctm: &M4) -> Option<V3> {
     let det = ctm.det3();
     if det.abs() < 1e-300 || !det.is_finite() {
         return None;
@@ -94,19 +93,19 @@ fn eye_in_object(ctm: &M4) -> Option<rib_geom::V3> {
     let cof = ctm.cofactor3();
     let t = ctm.0[3];
     let p = |j: usize| -(0..3).map(|i| t[i] * cof[j][i]).sum::<f64>() / det;
-    Some(rib_geom::v3(p(0), p(1), p(2)))
+    Some(v3(p(0), p(1), p(2)))
 }
 
 /// The direction the camera looks along (its +z), in object space: `dir · A = (0, 0, 1)` for the linear
 /// part `A` of `ctm` (None when singular).
-fn view_in_object(ctm: &M4) -> Option<rib_geom::V3> {
+fn view_in_object(ctm: &M4) -> Option<V3> {
     let mut lin = *ctm;
     lin.0[3] = [0.0, 0.0, 0.0, 1.0];
     // The point that the linear part takes to (0, 0, -1) is minus the wanted direction: reuse the eye solve
     // on a matrix translated by (0, 0, 1).
     lin.0[3][2] = 1.0;
     let p = eye_in_object(&lin)?;
-    Some(rib_geom::v3(-p.x, -p.y, -p.z))
+    Some(-p)
 }
 
 impl State {
@@ -164,7 +163,7 @@ impl State {
     /// A polygon mesh in object space through the polygons path (faces as index loops, outer loop first).
     fn mesh_faces(
         &mut self,
-        positions: &[rib_geom::V3],
+        positions: &[V3],
         faces: Vec<Vec<Vec<usize>>>,
         extra: Vec<Param>,
         v: &Validator,
@@ -588,8 +587,8 @@ impl State {
             // Toward the viewer: from the point to the eye, or against the view direction.
             let toward = match facing {
                 Facing::Eye(eye) => eye - d.centre,
-                Facing::View(dir) => rib_geom::v3(-dir.x, -dir.y, -dir.z),
-                Facing::Normals => rib_geom::v3(0.0, 0.0, -1.0),
+                Facing::View(dir) => v3(-dir.x, -dir.y, -dir.z),
+                Facing::Normals => v3(0.0, 0.0, -1.0),
             };
             let poly = d.polygon(toward, POINT_SIDES);
             let base = positions.len();
@@ -690,7 +689,7 @@ mod tests {
             .unwrap()
             .mul(&M4::translate(v3(1.0, 2.0, 3.0)));
         let e = eye_in_object(&r).unwrap();
-        let back = r.point(v3(e.x, e.y, e.z));
+        let back = r.point(e);
         assert!(back.len() < 1e-12, "{back:?}");
         assert!(eye_in_object(&M4::scale(v3(1.0, 1.0, 0.0))).is_none());
     }
