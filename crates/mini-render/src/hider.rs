@@ -315,28 +315,13 @@ impl Hider {
 
     fn triangle(&mut self, g: &RasterGrid, v: [usize; 3], opaque: bool, flat: Option<(Rgb, Rgb)>) {
         let p = v.map(|k| g.xy[k]);
-        // Edge function of (i → j) at q, evaluated from the lower vertex index so both triangles of an edge
-        // compute bit-identical values.
-        let edge = |i: usize, j: usize, q: [f64; 2]| {
-            let (a, b, s) = if v[i] < v[j] {
-                (p[i], p[j], 1.0)
-            } else {
-                (p[j], p[i], -1.0)
-            };
-            s * ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]))
-        };
+        let edge = |i: usize, j: usize, q: [f64; 2]| edge_fn(&p, v, i, j, q);
         let area = edge(0, 1, p[2]);
         if !(area != 0.0 && area.is_finite()) {
             return;
         }
         let sgn = area.signum();
-        // Top-left ownership of points exactly on an edge, from the edge direction in positive orientation.
-        let owns = |i: usize, j: usize| {
-            let dx = (p[j][0] - p[i][0]) * sgn;
-            let dy = (p[j][1] - p[i][1]) * sgn;
-            dy > 0.0 || (dy == 0.0 && dx < 0.0)
-        };
-        let own = [owns(1, 2), owns(2, 0), owns(0, 1)];
+        let own = ownership(&p, sgn);
         let minx = p[0][0].min(p[1][0]).min(p[2][0]);
         let maxx = p[0][0].max(p[1][0]).max(p[2][0]);
         let miny = p[0][1].min(p[1][1]).min(p[2][1]);
@@ -557,27 +542,15 @@ impl Hider {
                             p[n][1] -= a[1] * c * ky;
                         }
                     }
-                    let edge = |i: usize, j: usize, q: [f64; 2]| {
-                        let (a, b, sg) = if v[i] < v[j] {
-                            (p[i], p[j], 1.0)
-                        } else {
-                            (p[j], p[i], -1.0)
-                        };
-                        sg * ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]))
-                    };
+                    let edge = |i: usize, j: usize, q: [f64; 2]| edge_fn(&p, v, i, j, q);
                     let area = edge(0, 1, p[2]);
                     if !(area != 0.0 && area.is_finite()) {
                         continue;
                     }
                     let sgn = area.signum();
-                    let owns = |i: usize, j: usize| {
-                        let dx = (p[j][0] - p[i][0]) * sgn;
-                        let dy = (p[j][1] - p[i][1]) * sgn;
-                        dy > 0.0 || (dy == 0.0 && dx < 0.0)
-                    };
                     self.tests += 1;
                     let e = [edge(1, 2, q), edge(2, 0, q), edge(0, 1, q)];
-                    let own = [owns(1, 2), owns(2, 0), owns(0, 1)];
+                    let own = ownership(&p, sgn);
                     let inside = (0..3).all(|k| {
                         let x = e[k] * sgn;
                         x > 0.0 || (x == 0.0 && own[k])
@@ -685,4 +658,29 @@ impl Hider {
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
     }
+}
+
+/// The edge function of the triangle `p` (grid vertices `v`) along (i → j) at `q`, evaluated from the lower
+/// vertex index so that both triangles of an edge compute bit-identical values (the static and the moving
+/// rasterizer share it).
+#[inline(always)]
+fn edge_fn(p: &[[f64; 2]; 3], v: [usize; 3], i: usize, j: usize, q: [f64; 2]) -> f64 {
+    let (a, b, s) = if v[i] < v[j] {
+        (p[i], p[j], 1.0)
+    } else {
+        (p[j], p[i], -1.0)
+    };
+    s * ((b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]))
+}
+
+/// Top-left ownership of points exactly on each edge (1→2, 2→0, 0→1), from the edge direction in positive
+/// orientation (`sgn`: the sign of the triangle's area).
+#[inline(always)]
+fn ownership(p: &[[f64; 2]; 3], sgn: f64) -> [bool; 3] {
+    let owns = |i: usize, j: usize| {
+        let dx = (p[j][0] - p[i][0]) * sgn;
+        let dy = (p[j][1] - p[i][1]) * sgn;
+        dy > 0.0 || (dy == 0.0 && dx < 0.0)
+    };
+    [owns(1, 2), owns(2, 0), owns(0, 1)]
 }
