@@ -956,6 +956,24 @@ impl SubdivMesh {
         }
     }
 
+    /// Checks per-vertex data of `width` floats each: a whole number of values, at least max(verts) + 1 of
+    /// them (RIB-FACTS §5.2) and at most one per control vertex.
+    fn check_data(&self, data: &[f64], width: usize, what: &'static str) -> Result<()> {
+        let used = self.faces.verts.iter().max().map_or(0, |&m| m + 1);
+        if width == 0
+            || !data.len().is_multiple_of(width)
+            || data.len() < width * used
+            || data.len() > width * self.pos.len()
+        {
+            return Err(GeomError::Count {
+                what,
+                expected: width * used,
+                got: data.len(),
+            });
+        }
+        Ok(())
+    }
+
     /// Refines "vertex" primitive variables (`width` floats per control vertex) by the same rules as "P":
     /// the values at the vertices of [`SubdivMesh::to_quads`]`(levels, limit)`, `width` floats each.
     /// `data` holds between max(verts) + 1 (RIB-FACTS §5.2) and all the control vertices' values.
@@ -967,18 +985,7 @@ impl SubdivMesh {
         width: usize,
     ) -> Result<Vec<f64>> {
         let n = self.pos.len();
-        let used = self.faces.verts.iter().max().map_or(0, |&m| m + 1);
-        if width == 0
-            || !data.len().is_multiple_of(width)
-            || data.len() < width * used
-            || data.len() > width * n
-        {
-            return Err(GeomError::Count {
-                what: "SubdivisionMesh vertex data",
-                expected: width * used,
-                got: data.len(),
-            });
-        }
+        self.check_data(data, width, "SubdivisionMesh vertex data")?;
         let levels = self.effective_levels(levels);
         let mut out: Vec<f64> = Vec::new();
         let mut nout = 0;
@@ -1024,18 +1031,7 @@ impl SubdivMesh {
         width: usize,
     ) -> Result<Vec<f64>> {
         let n = self.pos.len();
-        let used = self.faces.verts.iter().max().map_or(0, |&m| m + 1);
-        if width == 0
-            || !data.len().is_multiple_of(width)
-            || data.len() < width * used
-            || data.len() > width * n
-        {
-            return Err(GeomError::Count {
-                what: "SubdivisionMesh varying data",
-                expected: width * used,
-                got: data.len(),
-            });
-        }
+        self.check_data(data, width, "SubdivisionMesh varying data")?;
         let mut vals = data.to_vec();
         vals.resize(width * n, 0.0);
         let mut m = self.clone();
