@@ -115,6 +115,14 @@ impl Ctx<'_, '_> {
         Some(p.value.len() / per)
     }
 
+    /// The number of points a primitive's `P` (or else `Pw`) gives, after checking that it has one (RIB-FACTS
+    /// §5.2: Polygon and Points count their vertices so).
+    fn points(&mut self, params: &ParamList) -> Option<usize> {
+        self.position(params, &["P", "Pw"]);
+        self.elements(params, "P")
+            .or_else(|| self.elements(params, "Pw"))
+    }
+
     /// RIB-FACTS §5.2: the primitives that need a position (`P`, `Pw`, or `Pz` where allowed).
     fn position(&mut self, params: &ParamList, allowed: &[&str]) {
         if allowed.iter().any(|n| params.get(n).is_some()) {
@@ -243,11 +251,7 @@ pub fn check(
     let (params, counts) = match request {
         // §5.2 Polygon: n = len(P)/3 or len(Pw)/4.
         Request::Polygon(r) => {
-            c.position(&r.params, &["P", "Pw"]);
-            let Some(n) = c
-                .elements(&r.params, "P")
-                .or_else(|| c.elements(&r.params, "Pw"))
-            else {
+            let Some(n) = c.points(&r.params) else {
                 return;
             };
             (&r.params, Counts::all(1, n, n, n))
@@ -366,11 +370,7 @@ pub fn check(
         Request::Torus(r) => (&r.params, Counts::all(1, 4, 4, 4)),
         // §5.2 Points: npoints = len(P)/3; no facevarying.
         Request::Points(r) => {
-            c.position(&r.params, &["P", "Pw"]);
-            let Some(n) = c
-                .elements(&r.params, "P")
-                .or_else(|| c.elements(&r.params, "Pw"))
-            else {
+            let Some(n) = c.points(&r.params) else {
                 return;
             };
             (
