@@ -382,20 +382,9 @@ fn rewrite(
     if was_gzip && format.gzip.is_none() {
         format.gzip = Some(6);
     }
-    let inp = match input::open(path) {
-        Ok(i) => i,
-        Err(e) => {
-            let _ = writeln!(err, "rib: {e}");
-            return ExitStatus::Trouble;
-        }
-    };
-    let cmp = Rc::new(RefCell::new(Compare::default()));
-    let inp = Input {
-        name: inp.name,
-        reader: Box::new(Tee {
-            inner: inp.reader,
-            cmp: cmp.clone(),
-        }),
+    let (inp, cmp) = match open_compared(path, err) {
+        Ok(x) => x,
+        Err(s) => return s,
     };
     let mut unchanged = false;
     let status = atomic(&target, err, |file, err| {
@@ -486,6 +475,27 @@ fn write_failed(
     }
 }
 
+/// Opens `path` with its decoded bytes also fed to a [`Compare`], for `--check` and `--write` to know whether
+/// the formatted output equals the input.
+fn open_compared(
+    path: &str,
+    err: &mut dyn Write,
+) -> Result<(Input, Rc<RefCell<Compare>>), ExitStatus> {
+    let inp = input::open(path).map_err(|e| {
+        let _ = writeln!(err, "rib: {e}");
+        ExitStatus::Trouble
+    })?;
+    let cmp = Rc::new(RefCell::new(Compare::default()));
+    let inp = Input {
+        name: inp.name,
+        reader: Box::new(Tee {
+            inner: inp.reader,
+            cmp: cmp.clone(),
+        }),
+    };
+    Ok((inp, cmp))
+}
+
 /// `--check`: formats into a comparison with the (decoded) input; prints the file's name when they differ.
 fn check(
     path: &str,
@@ -494,22 +504,11 @@ fn check(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> ExitStatus {
-    let inp = match input::open(path) {
-        Ok(i) => i,
-        Err(e) => {
-            let _ = writeln!(err, "rib: {e}");
-            return ExitStatus::Trouble;
-        }
+    let (inp, cmp) = match open_compared(path, err) {
+        Ok(x) => x,
+        Err(s) => return s,
     };
-    let cmp = Rc::new(RefCell::new(Compare::default()));
     let name = inp.name.clone();
-    let inp = Input {
-        name: inp.name,
-        reader: Box::new(Tee {
-            inner: inp.reader,
-            cmp: cmp.clone(),
-        }),
-    };
     let plain = Format {
         gzip: None,
         ..*format
