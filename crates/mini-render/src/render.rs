@@ -176,6 +176,18 @@ fn render_in_pool(scene: &Scene, run: &RunSettings) -> (Image, Stats) {
     (img, stats)
 }
 
+/// A camera-space point in raster space; NaN for a point on or behind the eye of a perspective camera, which
+/// has no raster position.
+#[inline(always)]
+fn raster_or_nan(cam: &crate::camera::Camera, p: crate::math::V3) -> [f64; 2] {
+    if cam.is_perspective() && p.z <= EYE_EPSILON {
+        [f64::NAN, f64::NAN]
+    } else {
+        let (x, y) = cam.raster(p);
+        [x, y]
+    }
+}
+
 struct Bucket {
     rect: [i32; 4],
     pixels: Vec<([f32; 4], f32)>,
@@ -269,12 +281,7 @@ fn bucket(
             }
             ci.push(c);
             oi.push(a);
-            let (x, y) = if cam.is_perspective() && p.z <= EYE_EPSILON {
-                (f64::NAN, f64::NAN)
-            } else {
-                cam.raster(p)
-            };
-            xy.push([x, y]);
+            xy.push(raster_or_nan(cam, p));
             z.push(p.z);
         }
         // Moving Color, Opacity, shader or light parameters: the grid shaded again (at shutter open) with each
@@ -319,12 +326,7 @@ fn bucket(
         }
         // Motion keys 1.. after key 0 (a moving grid only).
         for &p in &g.pk {
-            let (x, y) = if cam.is_perspective() && p.z <= EYE_EPSILON {
-                (f64::NAN, f64::NAN)
-            } else {
-                cam.raster(p)
-            };
-            xy.push([x, y]);
+            xy.push(raster_or_nan(cam, p));
             z.push(p.z);
         }
         let count = g.p.len();
