@@ -16,6 +16,7 @@ mod decode;
 mod defs;
 mod encode;
 mod error;
+mod quick;
 
 pub use decode::{decode, decode_floats_into, float_values, needed_len, BinToken, Decoded};
 pub use defs::{Define, Definitions, RequestName, MAX_DEFINED_BYTES};
@@ -25,6 +26,7 @@ pub use encode::{
     Encoder, MAX_INTERNED_LEN,
 };
 pub use error::BinError;
+pub use quick::{is_request_ref, quick_float_array, quick_request, quick_string};
 
 /// The largest string or float-array payload (in bytes) a binary token may declare: 1 GiB. A longer declared
 /// length is an error (`stringtoobig` / `arraytoobig`) before any of it is read, so a corrupt or hostile

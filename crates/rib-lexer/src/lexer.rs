@@ -470,44 +470,28 @@ impl Lexer {
     /// A binary token at `buf[pos]` (a byte >= 0200), resolved against the stream's definitions.
     #[inline(always)]
     fn binary(&mut self, buf: &[u8], pos: usize, eof: bool) -> Binary {
-        // The codes a request stream is mostly made of, whole in the window (RIB-FACTS §2.2): a request
-        // reference (0246), a 1-byte string reference (0317), a float array with a 1-byte count (0310), a
-        // short string (0220-0237). Anything else, an undefined reference, or a token cut by the window's end
-        // takes the general decoder, which gives the same tokens.
-        if let Some(&[b, c]) = buf
-            .get(pos..pos + 2)
-            .map(|w| <&[u8; 2]>::try_from(w).unwrap())
-        {
-            match b {
-                0xa6 => {
-                    if let Ok(RequestName::Known(id)) = self.defs.request(c) {
-                        return Binary::Token(TokenKind::Request(*id), pos + 2);
-                    }
+        // The codes a request stream is mostly made of, whole in the window (rib-binary's quick reads):
+        // anything else, an undefined reference, or a token cut by the window's end takes the general
+        // decoder, which gives the same tokens.
+        match buf[pos] {
+            0xa6 => {
+                if let Some((id, end)) = rib_binary::quick_request(buf, pos, &self.defs) {
+                    return Binary::Token(TokenKind::Request(id), end);
                 }
-                0xcf => {
-                    if let Ok(s) = self.defs.string(u16::from(c)) {
-                        self.string.clear();
-                        self.string.extend_from_slice(s);
-                        return Binary::Token(TokenKind::Str, pos + 2);
-                    }
+            }
+            0xc8..=0xcb => {
+                if let Some((payload, end)) = rib_binary::quick_float_array(buf, pos) {
+                    self.floats.clear();
+                    rib_binary::decode_floats_into(payload, &mut self.floats);
+                    return Binary::Token(TokenKind::FloatArray, end);
                 }
-                0xc8 => {
-                    let end = pos + 2 + 4 * usize::from(c);
-                    if let Some(payload) = buf.get(pos + 2..end) {
-                        self.floats.clear();
-                        rib_binary::decode_floats_into(payload, &mut self.floats);
-                        return Binary::Token(TokenKind::FloatArray, end);
-                    }
+            }
+            _ => {
+                if let Some((s, end)) = rib_binary::quick_string(buf, pos, &self.defs) {
+                    self.string.clear();
+                    self.string.extend_from_slice(s);
+                    return Binary::Token(TokenKind::Str, end);
                 }
-                0x90..=0x9f => {
-                    let end = pos + 1 + usize::from(b - 0x90);
-                    if let Some(body) = buf.get(pos + 1..end) {
-                        self.string.clear();
-                        self.string.extend_from_slice(body);
-                        return Binary::Token(TokenKind::Str, end);
-                    }
-                }
-                _ => {}
             }
         }
         self.binary_general(buf, pos, eof)

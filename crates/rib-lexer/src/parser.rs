@@ -7,7 +7,6 @@ use rib_ast::{
     lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, Handle, Param,
     ParamList, RString, Request, RequestId, RequestSpec, Span, Spanned, UnknownRequest, Value,
 };
-use rib_binary::RequestName;
 use std::collections::VecDeque;
 use std::fmt;
 use std::io::{self, Read};
@@ -508,19 +507,12 @@ impl<R: Read> Parser<R> {
             return None;
         }
         let p = self.pos;
-        let window = &self.buf[..self.filled];
-        if *window.get(p)? != 0xa6 {
-            return None;
-        }
-        let RequestName::Known(id) = self.lex.defs.request(*window.get(p + 1)?).ok()? else {
-            return None;
-        };
-        let id = *id;
+        let (id, end) = rib_binary::quick_request(&self.buf[..self.filled], p, &self.lex.defs)?;
         let offset = self.base + p as u64;
-        self.pos = p + 2;
-        self.last_end = offset + 2;
+        self.pos = end;
+        self.last_end = self.base + end as u64;
         // Binary tokens are placed by byte offset (line 0), as the lexer places them.
-        Some((Span::new(offset, 2), id))
+        Some((Span::new(offset, (end - p) as u64), id))
     }
 
     /// Whether the window holds, unpeeked, a binary reference to a defined request: the next request starts
@@ -528,7 +520,7 @@ impl<R: Read> Parser<R> {
     #[inline(always)]
     fn at_binary_request(&self) -> bool {
         !self.peeked
-            && matches!(self.buf[..self.filled].get(self.pos..self.pos + 2), Some(&[0xa6, c]) if self.lex.defs.request(c).is_ok())
+            && rib_binary::is_request_ref(&self.buf[..self.filled], self.pos, &self.lex.defs)
     }
 
     /// Skips tokens up to the next request name (comments are kept).
@@ -1123,23 +1115,7 @@ impl<R: Read> Parser<R> {
     #[inline(always)]
     fn binary_param(&mut self) -> Option<Param> {
         let buf = &self.buf[..self.filled];
-        let p = self.pos;
-        let &b = buf.get(p)?;
-        let (name, at): (&[u8], usize) = match b {
-            0xcf => {
-                let n = u16::from(*buf.get(p + 1)?);
-                (self.lex.defs.string(n).ok()?.as_bytes(), p + 2)
-            }
-            0xd0 => {
-                let n = u16::from_be_bytes([*buf.get(p + 1)?, *buf.get(p + 2)?]);
-                (self.lex.defs.string(n).ok()?.as_bytes(), p + 3)
-            }
-            0x90..=0x9f => {
-                let e = p + 1 + usize::from(b - 0x90);
-                (buf.get(p + 1..e)?, e)
-            }
-            _ => return None,
-        };
+        let (name, at) = rib_binary::quick_string(buf, self.pos, &self.lex.defs)?;
         let (floats, end) = binary_floats(buf, at)?;
         let token = RString::new(name);
         let decl = Declaration::parse_inline(token.as_bytes()).ok().flatten();
@@ -1309,22 +1285,8 @@ impl<R: Read> Parser<R> {
 /// the whole array is in `buf` and within the size limit (else the token path reads or reports it).
 #[inline(always)]
 fn binary_floats(buf: &[u8], at: usize) -> Option<(Vec<f32>, usize)> {
-    let &c = buf.get(at)?;
-    if !(0xc8..=0xcb).contains(&c) {
-        return None;
-    }
-    let w = usize::from(c - 0xc8) + 1;
-    let count = buf
-        .get(at + 1..at + 1 + w)?
-        .iter()
-        .fold(0u64, |v, &x| (v << 8) | u64::from(x));
-    if count * 4 > rib_binary::MAX_TOKEN_BYTES {
-        return None;
-    }
-    let start = at + 1 + w;
-    let end = start + count as usize * 4;
-    let payload = buf.get(start..end)?;
-    let mut floats = Vec::with_capacity(count as usize);
+    let (payload, end) = rib_binary::quick_float_array(buf, at)?;
+    let mut floats = Vec::with_capacity(payload.len() / 4);
     rib_binary::decode_floats_into(payload, &mut floats);
     Some((floats, end))
 }
