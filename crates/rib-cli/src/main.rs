@@ -82,8 +82,8 @@ enum Deny {
 }
 
 /// mimalloc: `rib fmt` frees each batch of requests long after allocating it (after the formatting threads
-/// are done with it), which glibc's small per-size caches do not hold; measured on gen_big 200000, two cores:
-/// the parsing thread's instructions 322M -> 289M (callgrind, 120k requests), fmt 171 -> 155 ms.
+/// are done with it), which glibc's small per-size caches do not hold: the parsing thread of `rib fmt` on the
+/// first 120k requests of gen_big 200000 ran 322M instructions with glibc and 289M with mimalloc (callgrind).
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

@@ -1,7 +1,8 @@
 //! The writer on other threads: the caller's thread (which parses) hands requests over in batches, the
 //! formatting or encoding runs beside it, and the caller's thread writes the results in order (and frees the
-//! batches). On two cores, ASCII measured 1.6x faster than [`crate::RibWriter`] on the caller's thread;
-//! binary slower (its encoding is a third of the parse, less than the cost of handing requests over). ASCII batches
+//! batches). On two cores, ASCII measured 1.5x faster than [`crate::RibWriter`] on the caller's thread
+//! (fmt_ascii_threads 149-155 ms against fmt_ascii 229, `cargo bench -p rib-writer --bench fmt`); binary
+//! slower (its encoding is a sixth of the parse, less than the cost of handing requests over). ASCII batches
 //! are formatted by two threads (each batch knows the depth it starts at); binary by one (the encoder's
 //! request codes and string table run through the whole stream). Memory: a few batches in flight.
 

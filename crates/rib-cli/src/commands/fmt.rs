@@ -155,8 +155,8 @@ fn broken_pipe(e: &std::io::Error) -> bool {
 }
 
 /// Whether formatting on two more threads pays: for ASCII with at least two cores (gen_big 200000 on two
-/// cores: 175 ms against 285 ms on one thread); not for binary, whose encoding costs a third of the parse
-/// (measured slower on its own thread).
+/// cores, `cargo bench -p rib-writer --bench fmt`: 149-155 ms against 229 ms on one thread); not for binary,
+/// whose encoding costs a sixth of the parse (measured slower on its own thread: 145-153 ms against 122).
 fn threads_pay(format: &Format) -> bool {
     format.encoding == Encoding::Ascii
         && std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2)
