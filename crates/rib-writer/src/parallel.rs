@@ -262,3 +262,33 @@ impl<W: Write> ParallelWriter<W> {
         Ok(w)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn identity() -> Request {
+        Request::Identity(rib_ast::requests::Identity {})
+    }
+
+    /// A batch ends at BATCH requests or once its requests span BATCH_BYTES of input, whichever comes first.
+    #[test]
+    fn batches_end_at_a_count_or_a_size() {
+        let sent = |len: u64, n: usize| {
+            let mut w = ParallelWriter::new(Vec::new(), &Format::default());
+            for i in 0..n {
+                w.request(Spanned {
+                    value: identity(),
+                    span: Span::new(i as u64, len),
+                })
+                .unwrap();
+            }
+            let s = w.sent;
+            w.finish().unwrap();
+            s
+        };
+        assert_eq!(sent(0, 2 * BATCH + 5), 2);
+        assert_eq!(sent(BATCH_BYTES / 3 + 1, 10), 3);
+        assert_eq!(sent(BATCH_BYTES, 4), 4);
+    }
+}
