@@ -58,7 +58,7 @@ pub mod state;
 pub use png;
 pub use render::{Progress, RunSettings, Stats};
 use ri_validate::{Diagnostic, Options, Validator};
-use rib_lexer::Item;
+use rib_ast::Item;
 pub use state::{Display, Overrides, Warning};
 
 /// How to render: command-line overrides, which frame, threads and buckets.

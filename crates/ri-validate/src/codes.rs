@@ -2,21 +2,7 @@
 //! (code and severity in every report) and by the generated page `docs/lint-codes.md` (see [`markdown`]).
 //! A code never changes meaning once published; a retired rule keeps its number.
 
-/// How bad a diagnostic is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Severity {
-    Warning,
-    Error,
-}
-
-impl Severity {
-    pub const fn name(self) -> &'static str {
-        match self {
-            Severity::Warning => "warning",
-            Severity::Error => "error",
-        }
-    }
-}
+pub use rib_ast::Severity;
 
 /// One rule: its stable code, what it checks, and a wrong and a right RIB example (both complete streams;
 /// `tests/codes.rs` lints them: the wrong one must give this code, the right one nothing).

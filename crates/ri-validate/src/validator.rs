@@ -16,7 +16,7 @@ use crate::transform;
 use rib_ast::{
     BlockKind, BlockRole, Handle, Modes, Request, RequestId, RequestSpec, Span, Spanned,
 };
-use rib_lexer::{ErrorKind, Item, ParseError};
+use rib_ast::{ErrorKind, Item, ParseError};
 use std::collections::HashMap;
 
 /// How to read the stream.

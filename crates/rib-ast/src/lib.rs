@@ -6,6 +6,7 @@
 
 pub mod decl;
 pub mod fxhash;
+pub mod item;
 pub mod modes;
 pub mod requests;
 pub mod span;
@@ -13,6 +14,7 @@ pub mod table;
 pub mod value;
 
 pub use decl::{Class, DeclError, Declaration, Type};
+pub use item::{ErrorKind, ExpandProcedural, Item, NeverExpand, ParseError, Severity};
 pub use modes::{BlockKind, BlockRole, Modes};
 pub use requests::*;
 pub use span::{Span, Spanned};

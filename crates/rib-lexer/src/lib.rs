@@ -11,5 +11,7 @@ pub mod procedural;
 pub mod source;
 
 pub use archive::{ArchiveFile, Expander};
-pub use parser::{parse_bytes, ErrorKind, Item, ParseError, Parser, Severity};
+pub use parser::{parse_bytes, Parser};
+// The stream vocabulary lives in rib-ast; re-exported for the parser's users.
+pub use rib_ast::{ErrorKind, Item, ParseError, Severity};
 pub use source::Source;

@@ -4,64 +4,14 @@
 
 use crate::lexer::{LexError, Lexer, Numbers, Step, Token, TokenKind};
 use rib_ast::{
-    lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, Handle, Param,
-    ParamList, RString, Request, RequestId, RequestSpec, Span, Spanned, UnknownRequest, Value,
+    lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, ErrorKind, Handle, Item,
+    Param, ParamList, ParseError, RString, Request, RequestId, RequestSpec, Severity, Span,
+    Spanned, UnknownRequest, Value,
 };
 use std::collections::VecDeque;
-use std::fmt;
 use std::io::{self, Read};
 
 const CHUNK: usize = 256 * 1024;
-
-/// How bad a parse diagnostic is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Severity {
-    /// The input is read as RIB allows only in another implementation's dialect (RiCPP's loose brackets); the
-    /// request is kept, with the meaning that dialect gives it.
-    Warning,
-    /// The request could not be read; it is not in the stream.
-    Error,
-}
-
-/// A parse diagnostic: where, and what was expected.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ParseError {
-    /// The offending token (or the end of input).
-    pub span: Span,
-    pub message: String,
-    /// The request being read, when the diagnostic is inside one.
-    pub request: Option<RequestId>,
-    pub severity: Severity,
-    pub kind: ErrorKind,
-}
-
-/// What a [`ParseError`] is about.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ErrorKind {
-    /// The bytes do not read as RIB (or read only in a dialect: a warning).
-    Syntax,
-    /// A ReadArchive the input layer was asked to follow could not be read (not found, unreadable, or an
-    /// include cycle): a warning just after the ReadArchive request, spanning it.
-    ArchiveNotRead,
-}
-
-impl ParseError {
-    pub fn is_error(&self) -> bool {
-        self.severity == Severity::Error
-    }
-}
-
-impl fmt::Display for ParseError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
-    }
-}
-
-impl std::error::Error for ParseError {}
-
-/// One item of the stream: a request with its span, or a diagnostic. A warning comes just before the request
-/// it is about.
-pub type Item = Result<Spanned<Request>, ParseError>;
 
 /// The current token. Its window range is valid until the next token is lexed.
 type Tok = Token;

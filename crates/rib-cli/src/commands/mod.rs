@@ -7,7 +7,7 @@ pub mod stats;
 
 use crate::input::Input;
 use crate::ExitStatus;
-use rib_lexer::{ParseError, Severity};
+use rib_ast::{ParseError, Severity};
 use std::io::{self, Write};
 
 /// `file:line:col: error: message` (a byte offset where there is no line, as in binary input).
