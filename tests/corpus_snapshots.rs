@@ -47,7 +47,7 @@ fn json_text(path: &Path) -> String {
     });
     let mut out: Vec<u8> = Vec::new();
     let mut err: Vec<u8> = Vec::new();
-    let status = rib_cli::commands::json::run(std::iter::once(input), &mut out, &mut err);
+    let status = rib_cli::commands::json::run_inputs(std::iter::once(input), &mut out, &mut err);
     format!(
         "exit status: {} ({status:?})\n--- stdout ---\n{}--- stderr ---\n{}",
         status as i32,

@@ -52,7 +52,7 @@ fn lint_json(path: &str) -> (i32, String) {
     };
     let mut out = Vec::new();
     let mut err = Vec::new();
-    let status = lint::run(
+    let status = lint::run_inputs(
         std::iter::once(rib_cli::input::open(path)),
         &opts,
         &mut out,

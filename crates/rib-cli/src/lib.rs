@@ -4,6 +4,7 @@
 pub mod commands;
 pub mod input;
 pub mod json;
+pub mod report;
 pub mod sarif;
 pub mod sweep;
 

@@ -4,8 +4,21 @@ use crate::ExitStatus;
 use rib_lexer::Parser;
 use std::io::{self, Write};
 
+/// The arguments of `rib json`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// RIB files to read; `-` reads standard input.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+}
+
+/// `rib json` as the command line gives it.
+pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
+    run_inputs(args.files.iter().map(|f| crate::input::open(f)), out, err)
+}
+
 /// `rib json`: the typed stream of each input as NDJSON on `out`; errors on `err`.
-pub fn run(
+pub fn run_inputs(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
     out: &mut dyn Write,
     err: &mut dyn Write,

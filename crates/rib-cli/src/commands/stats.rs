@@ -7,6 +7,27 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
+/// The arguments of `rib stats`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// RIB files to read; `-` reads standard input.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    /// Print one JSON array instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `rib stats` as the command line gives it.
+pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
+    run_inputs(
+        args.files.iter().map(|f| crate::input::open(f)),
+        args.json,
+        out,
+        err,
+    )
+}
+
 /// What `rib stats` counts for one input.
 #[derive(Default)]
 pub struct Stats {
@@ -87,7 +108,7 @@ impl Stats {
 }
 
 /// `rib stats`: counts per input, as a table or one JSON array, on `out`; errors on `err`.
-pub fn run(
+pub fn run_inputs(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
     as_json: bool,
     out: &mut dyn Write,
