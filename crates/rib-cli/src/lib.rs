@@ -1,6 +1,7 @@
 //! The `rib` command's library half: each subcommand as a function over readers and writers, so that the
 //! binary is only argument parsing and the tests see exactly what a user sees.
 
+pub mod atomic;
 pub mod commands;
 pub mod input;
 pub mod json;

@@ -299,11 +299,7 @@ fn atomic(
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let tmp = match tempfile::Builder::new()
-        .prefix(".rib-fmt-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-    {
+    let tmp = match crate::atomic::AtomicFile::create(target) {
         Ok(t) => t,
         Err(e) => {
             let _ = writeln!(
@@ -329,33 +325,11 @@ fn atomic(
         let _ = writeln!(err, "rib fmt: {shown}: not written (errors above)");
         return status;
     }
-    if let Err(e) = tmp.as_file().sync_all() {
+    if let Err(e) = tmp.commit() {
         let _ = writeln!(err, "rib fmt: {shown}: {e}; nothing was written");
         return ExitStatus::Trouble;
     }
-    // The permissions of the file replaced, or of a new file (a temporary file is made private).
-    match std::fs::metadata(target) {
-        Ok(meta) => {
-            let _ = std::fs::set_permissions(tmp.path(), meta.permissions());
-        }
-        Err(_) => new_file_mode(tmp.path()),
-    }
-    if let Err(e) = tmp.persist(target) {
-        let _ = writeln!(err, "rib fmt: {shown}: {}; nothing was written", e.error);
-        return ExitStatus::Trouble;
-    }
     status
-}
-
-/// Gives a new output file the usual mode (rw-r--r--) instead of the temporary file's private one.
-pub fn new_file_mode(path: &Path) {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o644));
-    }
-    #[cfg(not(unix))]
-    let _ = path;
 }
 
 /// Whether the file starts with the gzip magic.

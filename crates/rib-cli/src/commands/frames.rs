@@ -204,12 +204,8 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
         let mut files = Vec::new();
         for n in &names[first..last] {
             let target = dir.join(n);
-            match tempfile::Builder::new()
-                .prefix(".rib-frames-")
-                .tempfile_in(dir)
-                .and_then(|t| Ok((t.reopen()?, t)))
-            {
-                Ok((f, t)) => files.push((RibWriter::new(f, &Format::default()), t, target)),
+            match crate::atomic::AtomicFile::create(&target).and_then(|t| Ok((t.reopen()?, t))) {
+                Ok((f, t)) => files.push((RibWriter::new(f, &Format::default()), t)),
                 Err(e) => {
                     let _ = writeln!(err, "rib frames: {}: {e}", dir.display());
                     return ExitStatus::Trouble;
@@ -220,9 +216,7 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
         for item in rib_lexer::Parser::new(reader) {
             let Ok(r) = item else { continue };
             let res: Result<(), WriteError> = match tracker.place(&r.value) {
-                Place::Outside => files
-                    .iter_mut()
-                    .try_for_each(|(w, _, _)| w.request(&r.value)),
+                Place::Outside => files.iter_mut().try_for_each(|(w, _)| w.request(&r.value)),
                 Place::Frame { ordinal, .. } if (first..last).contains(&ordinal) => {
                     files[ordinal - first].0.request(&r.value)
                 }
@@ -233,18 +227,9 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
                 return ExitStatus::Trouble;
             }
         }
-        for (w, t, target) in files {
-            match std::fs::metadata(&target) {
-                Ok(meta) => {
-                    let _ = std::fs::set_permissions(t.path(), meta.permissions());
-                }
-                Err(_) => crate::commands::fmt::new_file_mode(t.path()),
-            }
-            let done = w
-                .finish()
-                .and_then(|_| t.as_file().sync_all())
-                .and_then(|()| t.persist(&target).map(|_| ()).map_err(|e| e.error));
-            if let Err(e) = done {
+        for (w, t) in files {
+            let target = t.target().to_path_buf();
+            if let Err(e) = w.finish().and_then(|_| t.commit()) {
                 let _ = writeln!(err, "rib frames: {}: {e}", target.display());
                 return ExitStatus::Trouble;
             }

@@ -125,24 +125,12 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
     }
     if let Some(plot) = &args.plot {
         let svg = crate::sweep::svg(&report, &format!("rib render --sweep {}", args.file));
-        if let Err(e) = write_atomically(plot, svg.as_bytes()) {
+        if let Err(e) = crate::atomic::write(plot, svg.as_bytes()) {
             let _ = writeln!(err, "rib render --sweep: {}: {e}", plot.display());
             return ExitStatus::Trouble;
         }
     }
     ExitStatus::Clean
-}
-
-/// Writes a file through a temporary file beside it and a rename: complete, or not there at all.
-fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    Ok(())
 }
 
 /// The name a display is written to: `-o` for the first, the frame number before the extension from the
