@@ -5,8 +5,10 @@ pub mod atomic;
 pub mod commands;
 pub mod input;
 pub mod json;
+pub mod pipeline;
 pub mod report;
 pub mod sarif;
+pub mod sinks;
 pub mod sweep;
 
 /// Exit status: 0 clean, 1 when the input had errors, 2 on a usage or I/O error.

@@ -25,7 +25,7 @@ fn errors_exit_1_and_name_file_line_and_column() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         text(&out.stderr),
-        "<stdin>:2:1: error: Sphere expects 4 numbers (radius zmin zmax thetamax), found 3 before Disk\n"
+        "<stdin>:2:1: error[E0001]: Sphere expects 4 numbers (radius zmin zmax thetamax), found 3 before Disk\n"
     );
     // The request after the error is still there.
     assert!(text(&out.stdout).starts_with(r#"{"request":"Disk""#));
@@ -36,7 +36,7 @@ fn warnings_alone_exit_0() {
     let out = rib(&["json", "-"], b"Translate [0 0 5]\n");
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stderr)
-        .starts_with("<stdin>:1:11: warning: brackets around dx dy dz of Translate"));
+        .starts_with("<stdin>:1:11: warning[W0001]: brackets around dx dy dz of Translate"));
 }
 
 #[test]

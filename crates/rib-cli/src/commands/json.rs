@@ -1,7 +1,8 @@
 use crate::input::Input;
 use crate::json::push_request;
+use crate::pipeline::{self, Out, Plain, Sink};
 use crate::ExitStatus;
-use rib_lexer::Parser;
+use rib_ast::Item;
 use std::io::{self, Write};
 
 /// The arguments of `rib json`.
@@ -17,50 +18,56 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     run_inputs(args.files.iter().map(|f| crate::input::open(f)), out, err)
 }
 
-/// `rib json`: the typed stream of each input as NDJSON on `out`; errors on `err`.
+/// `rib json`: the typed stream of each input as NDJSON on `out`; diagnostics on `err`.
 pub fn run_inputs(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> ExitStatus {
     let mut status = ExitStatus::Clean;
-    let mut line = String::new();
     for inp in inputs {
         let Some(inp) = super::opened(inp, err, &mut status) else {
             continue;
         };
-        for item in Parser::new(inp.reader) {
-            match item {
-                Ok(r) => {
-                    line.clear();
-                    push_request(&mut line, &r.value, &r.span);
-                    line.push('\n');
-                    if let Err(e) = out.write_all(line.as_bytes()) {
-                        return write_failed(err, e);
-                    }
-                }
-                Err(e) => {
-                    if let Err(e) = out.flush() {
-                        return write_failed(err, e);
-                    }
-                    super::report(err, &inp.name, &e);
-                    if e.is_error() {
-                        status = status.max(ExitStatus::Errors);
-                    }
-                }
-            }
+        let mut items = Plain::new(inp.reader, &inp.name);
+        let mut sink = Ndjson {
+            out: &mut *out,
+            line: String::new(),
+        };
+        status = status.max(pipeline::run_human(&mut items, &mut [&mut sink], err));
+        if status == ExitStatus::Trouble {
+            return status;
         }
     }
     if let Err(e) = out.flush() {
-        return write_failed(err, e);
+        if e.kind() != io::ErrorKind::BrokenPipe {
+            let _ = writeln!(err, "rib: writing output: {e}");
+            return ExitStatus::Trouble;
+        }
     }
     status
 }
 
-fn write_failed(err: &mut dyn Write, e: io::Error) -> ExitStatus {
-    if e.kind() == io::ErrorKind::BrokenPipe {
-        return ExitStatus::Clean;
+/// The JSON printer: one line a request.
+struct Ndjson<'a> {
+    out: &'a mut dyn Write,
+    line: String,
+}
+
+impl Sink for Ndjson<'_> {
+    fn item(&mut self, item: &Item, _: &mut Out) -> io::Result<()> {
+        match item {
+            Ok(r) => {
+                self.line.clear();
+                push_request(&mut self.line, &r.value, &r.span);
+                self.line.push('\n');
+                self.out.write_all(self.line.as_bytes())
+            }
+            // What was printed comes before the diagnostic about what follows it.
+            Err(_) => self.out.flush(),
+        }
     }
-    let _ = writeln!(err, "rib: writing output: {e}");
-    ExitStatus::Trouble
+    fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+        self.out.flush()
+    }
 }

@@ -2,10 +2,12 @@
 //! (nothing is held but the diagnostics of one request) by the one printer (`crate::report`).
 
 use crate::input::Input;
+use crate::pipeline::{self, Ended, Reporting, Tally};
 pub use crate::report::Format;
 use crate::report::Reporter;
+use crate::sinks::Lint;
 use crate::ExitStatus;
-use ri_validate::{Diagnostic, Options, Severity, Validator};
+use ri_validate::{Options, Validator};
 use rib_lexer::{Expander, Parser};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -99,22 +101,25 @@ pub fn run_inputs(
 ) -> ExitStatus {
     let mut status = ExitStatus::Clean;
     let mut printer = Reporter::new(opts.format, opts.color);
-    let mut counts = Counts::default();
+    let mut tally = Tally {
+        deny_warnings: opts.deny_warnings,
+        max_errors: opts.max_errors,
+        ..Tally::default()
+    };
     let mut files = 0usize;
-    let mut buf = Vec::new();
     if printer.begin(out).is_err() {
         return ExitStatus::Trouble;
     }
-    'inputs: for inp in inputs {
+    for inp in inputs {
         let Some(inp) = super::opened(inp, err, &mut status) else {
             continue;
         };
         files += 1;
         printer.next_input();
-        let mut v = Validator::new(Options {
+        let mut lint = Lint(Validator::new(Options {
             fragment: opts.fragment,
             follow_archives: true,
-        });
+        }));
         let dir = match inp.name.as_str() {
             "<stdin>" => PathBuf::from("."),
             name => Path::new(name)
@@ -122,40 +127,33 @@ pub fn run_inputs(
                 .map(Path::to_path_buf)
                 .unwrap_or_default(),
         };
-        let mut parser = Expander::new(
+        let mut items = Expander::new(
             Parser::new(inp.reader),
             &inp.name,
             dir,
             opts.archive_path.clone(),
         );
-        let mut done = false;
-        while !done {
-            if !parser.next_with(|item| v.item(item, &mut buf)) {
-                v.finish(&mut buf);
-                done = true;
+        let mut report = Reporting {
+            reporter: &mut printer,
+            tally: &mut tally,
+            out: &mut *out,
+            err: &mut *err,
+        };
+        match pipeline::run(&mut items, &mut [&mut lint], &mut report) {
+            Ended::Done => {}
+            Ended::MaxErrors => {
+                let _ = writeln!(
+                    err,
+                    "rib lint: stopping after {} error{} (--max-errors)",
+                    tally.errors,
+                    plural(tally.errors)
+                );
+                break;
             }
-            for mut d in buf.drain(..) {
-                let counted = counts.add(&d, opts.deny_warnings);
-                // `--deny warnings`: a denied warning is reported as the error it now is (as rustc's -D).
-                if counted {
-                    d.severity = Severity::Error;
-                }
-                if let Err(e) = printer.diagnostic(parser.files(), &d, out, err) {
-                    if e.kind() != io::ErrorKind::BrokenPipe {
-                        let _ = writeln!(err, "rib: writing output: {e}");
-                        return ExitStatus::Trouble;
-                    }
-                    return status;
-                }
-                if counted && opts.max_errors.is_some_and(|n| counts.errors >= n) {
-                    let _ = writeln!(
-                        err,
-                        "rib lint: stopping after {} error{} (--max-errors)",
-                        counts.errors,
-                        plural(counts.errors)
-                    );
-                    break 'inputs;
-                }
+            Ended::BrokenPipe => return status,
+            Ended::Failed(e) => {
+                let _ = writeln!(err, "rib: writing output: {e}");
+                return ExitStatus::Trouble;
             }
         }
     }
@@ -166,18 +164,18 @@ pub fn run_inputs(
                 return ExitStatus::Trouble;
             }
         }
-    } else if counts.errors + counts.warnings > 0 {
+    } else if tally.errors + tally.warnings > 0 {
         let _ = writeln!(
             err,
             "rib lint: {} error{}, {} warning{} in {files} file{}",
-            counts.errors,
-            plural(counts.errors),
-            counts.warnings,
-            plural(counts.warnings),
+            tally.errors,
+            plural(tally.errors),
+            tally.warnings,
+            plural(tally.warnings),
             plural(files)
         );
     }
-    if counts.errors > 0 {
+    if tally.errors > 0 {
         status = status.max(ExitStatus::Errors);
     }
     status
@@ -188,24 +186,5 @@ fn plural(n: usize) -> &'static str {
         ""
     } else {
         "s"
-    }
-}
-
-#[derive(Default)]
-struct Counts {
-    errors: usize,
-    warnings: usize,
-}
-
-impl Counts {
-    /// Counts one diagnostic; true when it counts as an error.
-    fn add(&mut self, d: &Diagnostic, deny_warnings: bool) -> bool {
-        if d.severity == Severity::Error || deny_warnings {
-            self.errors += 1;
-            true
-        } else {
-            self.warnings += 1;
-            false
-        }
     }
 }

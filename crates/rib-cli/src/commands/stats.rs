@@ -1,8 +1,8 @@
 use crate::input::Input;
 use crate::json::push_str;
+use crate::pipeline::{self, Items, Out, Plain, Sink};
 use crate::ExitStatus;
-use rib_ast::{ArgRef, Request, RequestId, REQUESTS};
-use rib_lexer::Parser;
+use rib_ast::{ArgRef, Item, Request, RequestId, REQUESTS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -107,6 +107,21 @@ impl Stats {
     }
 }
 
+/// `rib stats` counts what it is handed.
+impl Sink for Stats {
+    fn item(&mut self, item: &Item, _: &mut Out) -> io::Result<()> {
+        match item {
+            Ok(r) => self.add(&r.value),
+            Err(e) if e.is_error() => self.errors += 1,
+            Err(_) => self.warnings += 1,
+        }
+        Ok(())
+    }
+    fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+        Ok(())
+    }
+}
+
 /// `rib stats`: counts per input, as a table or one JSON array, on `out`; errors on `err`.
 pub fn run_inputs(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
@@ -121,22 +136,10 @@ pub fn run_inputs(
             continue;
         };
         let mut st = Stats::new();
-        let mut parser = Parser::new(inp.reader);
-        for item in parser.by_ref() {
-            match item {
-                Ok(r) => st.add(&r.value),
-                Err(e) => {
-                    super::report(err, &inp.name, &e);
-                    if e.is_error() {
-                        st.errors += 1;
-                        status = status.max(ExitStatus::Errors);
-                    } else {
-                        st.warnings += 1;
-                    }
-                }
-            }
-        }
-        st.bytes = parser.offset();
+        let mut items = Plain::new(inp.reader, &inp.name);
+        let ran = pipeline::run_human(&mut items, &mut [&mut st], err);
+        status = status.max(ran);
+        st.bytes = items.offset();
         all.push((inp.name, st));
     }
     let text = if as_json {

@@ -1,0 +1,316 @@
+//! The one pipeline every command runs: the input layer's items, in stream order, through a chain of sinks
+//! (the validator, the renderer, a writer, the frame filter, `rib stats`, the JSON printer), with every
+//! diagnostic printed as it comes by the one printer ([`crate::report`]).
+//!
+//! ```text
+//! bytes -> rib-input (gzip/binary sniffing, archives, procedurals) -> items -> sink, sink, ... -> report
+//! ```
+//!
+//! Nothing is held but the item being handed on and the diagnostics it caused; a sink that keeps items
+//! (the threaded formatter's batches) is given them by value instead of a copy.
+
+use crate::report::Reporter;
+use ri_validate::{Diagnostic, Severity};
+use rib_ast::{ExpandProcedural, Item, Procedural, Span};
+use rib_lexer::ArchiveFile;
+use std::cell::RefCell;
+use std::io::{self, Write};
+
+/// What a sink hands back besides its work: diagnostics, and notes without a code (what the renderer does
+/// not support), each printed right after the item that caused it.
+#[derive(Default)]
+pub struct Out {
+    pub diagnostics: Vec<Diagnostic>,
+    pub notes: Vec<(Span, String)>,
+}
+
+/// A consumer of the stream.
+pub trait Sink {
+    /// One item, lent.
+    fn item(&mut self, item: &Item, out: &mut Out) -> io::Result<()>;
+    /// One item, given: the last sink of a pipeline that [`keeps_items`](Sink::keeps_items) is handed them
+    /// so, without a copy.
+    fn take(&mut self, item: Item, out: &mut Out) -> io::Result<()> {
+        self.item(&item, out)
+    }
+    /// Whether this sink keeps the items it is given (then the stream moves them out to it).
+    fn keeps_items(&self) -> bool {
+        false
+    }
+    /// The end of the stream.
+    fn finish(&mut self, out: &mut Out) -> io::Result<()>;
+    /// Whether the sink turns parse diagnostics into reports itself (the validator does, with their codes
+    /// and its own bookkeeping); when none does, the pipeline reports them.
+    fn reports_parse_errors(&self) -> bool {
+        false
+    }
+    /// The sink's say on expanding a procedural the stream could expand: `Some(answer)` (the first sink
+    /// with a say decides), or None for no say.
+    fn expand(&mut self, _p: &Procedural, _span: Span) -> Option<Option<f64>> {
+        None
+    }
+}
+
+/// Where a stream comes from: the input layer.
+pub trait Items {
+    /// The next item lent to `f`; false at the end. `expand` is asked about procedurals.
+    fn next_with(&mut self, expand: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool;
+    /// The next item, moved out.
+    fn next_item(&mut self, expand: &mut dyn ExpandProcedural) -> Option<Item>;
+    /// The files read so far (index 0 the top stream), which spans name.
+    fn files(&self) -> &[ArchiveFile];
+    /// Bytes of the top stream read so far (inflated, for gzip).
+    fn offset(&self) -> u64;
+}
+
+/// What the printed diagnostics added up to, and when to stop.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Tally {
+    pub errors: usize,
+    pub warnings: usize,
+    /// Warnings count as errors (`--deny warnings`) and are printed as errors.
+    pub deny_warnings: bool,
+    /// Stop reading after this many errors (`--max-errors`).
+    pub max_errors: Option<usize>,
+}
+
+impl Tally {
+    /// Counts one diagnostic (raising a denied warning to an error); true when it counts as an error.
+    fn add(&mut self, d: &mut Diagnostic) -> bool {
+        if d.severity == Severity::Error || self.deny_warnings {
+            d.severity = Severity::Error;
+            self.errors += 1;
+            true
+        } else {
+            self.warnings += 1;
+            false
+        }
+    }
+
+    fn full(&self) -> bool {
+        self.max_errors.is_some_and(|n| self.errors >= n)
+    }
+}
+
+/// How a run ended.
+#[derive(Debug)]
+pub enum Ended {
+    /// The stream was read to its end and every sink finished.
+    Done,
+    /// `--max-errors` was reached: reading stopped there.
+    MaxErrors,
+    /// The reader of standard output went away (`rib ... | head`): stop quietly, as ripgrep does.
+    BrokenPipe,
+    /// Writing failed.
+    Failed(io::Error),
+}
+
+/// The printer and the tally, with where they print.
+pub struct Reporting<'a> {
+    pub reporter: &'a mut Reporter,
+    pub tally: &'a mut Tally,
+    /// JSON and SARIF diagnostics (standard output).
+    pub out: &'a mut dyn Write,
+    /// Human reports (standard error).
+    pub err: &'a mut dyn Write,
+}
+
+impl Reporting<'_> {
+    /// Prints what the sinks said about one item; false when reading should stop (`--max-errors`).
+    fn flush(&mut self, files: &[ArchiveFile], said: &mut Out) -> io::Result<bool> {
+        let mut go_on = true;
+        for mut d in said.diagnostics.drain(..) {
+            let counted = self.tally.add(&mut d);
+            self.reporter.diagnostic(files, &d, self.out, self.err)?;
+            if counted && self.tally.full() {
+                go_on = false;
+                break;
+            }
+        }
+        for (span, message) in said.notes.drain(..) {
+            self.reporter.note(files, &span, &message, self.err)?;
+        }
+        Ok(go_on)
+    }
+}
+
+/// The sinks' say on procedurals, asked between items.
+struct Ask<'s, 'a>(&'s RefCell<&'s mut [&'a mut dyn Sink]>);
+
+impl ExpandProcedural for Ask<'_, '_> {
+    fn detail(&mut self, p: &Procedural, span: Span) -> Option<f64> {
+        let mut sinks = self.0.borrow_mut();
+        sinks.iter_mut().find_map(|s| s.expand(p, span)).flatten()
+    }
+}
+
+/// Runs `items` through `sinks` in order, printing every diagnostic as it comes.
+pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Reporting) -> Ended {
+    let pipeline_reports = !sinks.iter().any(|s| s.reports_parse_errors());
+    let keeps = sinks.last().is_some_and(|s| s.keeps_items());
+    let mut said = Out::default();
+    let sinks = RefCell::new(sinks);
+    let mut failed: Option<io::Error> = None;
+    loop {
+        let more = if keeps {
+            match items.next_item(&mut Ask(&sinks)) {
+                Some(item) => {
+                    if pipeline_reports {
+                        parse_report(&item, &mut said);
+                    }
+                    let mut s = sinks.borrow_mut();
+                    let (last, rest) = s.split_last_mut().expect("a sink");
+                    let r = rest
+                        .iter_mut()
+                        .try_for_each(|s| s.item(&item, &mut said))
+                        .and_then(|()| last.take(item, &mut said));
+                    if let Err(e) = r {
+                        failed = Some(e);
+                    }
+                    true
+                }
+                None => false,
+            }
+        } else {
+            items.next_with(&mut Ask(&sinks), &mut |item| {
+                if pipeline_reports {
+                    parse_report(item, &mut said);
+                }
+                let r = sinks
+                    .borrow_mut()
+                    .iter_mut()
+                    .try_for_each(|s| s.item(item, &mut said));
+                if let Err(e) = r {
+                    failed = Some(e);
+                }
+            })
+        };
+        if !more {
+            break;
+        }
+        if let Some(e) = failed.take() {
+            return ended(e);
+        }
+        match report.flush(items.files(), &mut said) {
+            Ok(true) => {}
+            Ok(false) => return Ended::MaxErrors,
+            Err(e) => return ended(e),
+        }
+    }
+    for s in sinks.borrow_mut().iter_mut() {
+        if let Err(e) = s.finish(&mut said) {
+            return ended(e);
+        }
+    }
+    match report.flush(items.files(), &mut said) {
+        Ok(true) => Ended::Done,
+        Ok(false) => Ended::MaxErrors,
+        Err(e) => ended(e),
+    }
+}
+
+fn ended(e: io::Error) -> Ended {
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        Ended::BrokenPipe
+    } else {
+        Ended::Failed(e)
+    }
+}
+
+/// A parse diagnostic as a report, for pipelines with no validator.
+fn parse_report(item: &Item, said: &mut Out) {
+    if let Err(e) = item {
+        said.diagnostics.push(Diagnostic::from_parse(e));
+    }
+}
+
+/// The top file's own items (json, stats, fmt without following archives) as a stream.
+pub struct Plain<R: io::Read> {
+    parser: rib_lexer::Parser<R>,
+    files: Vec<ArchiveFile>,
+}
+
+impl<R: io::Read> Plain<R> {
+    pub fn new(reader: R, name: &str) -> Self {
+        Plain {
+            parser: rib_lexer::Parser::new(reader),
+            files: vec![ArchiveFile {
+                name: name.to_string(),
+                dir: Default::default(),
+                from: None,
+            }],
+        }
+    }
+}
+
+impl<R: io::Read> Items for Plain<R> {
+    fn next_with(&mut self, _: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool {
+        match self.parser.next() {
+            Some(item) => {
+                f(&item);
+                true
+            }
+            None => false,
+        }
+    }
+    fn next_item(&mut self, _: &mut dyn ExpandProcedural) -> Option<Item> {
+        self.parser.next()
+    }
+    fn files(&self) -> &[ArchiveFile] {
+        &self.files
+    }
+    fn offset(&self) -> u64 {
+        self.parser.offset()
+    }
+}
+
+impl<R: io::Read> Items for rib_lexer::Expander<R> {
+    fn next_with(&mut self, _: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool {
+        rib_lexer::Expander::next_with(self, f)
+    }
+    fn next_item(&mut self, _: &mut dyn ExpandProcedural) -> Option<Item> {
+        self.next()
+    }
+    fn files(&self) -> &[ArchiveFile] {
+        rib_lexer::Expander::files(self)
+    }
+    fn offset(&self) -> u64 {
+        0
+    }
+}
+
+/// Runs one input through `sinks` with human reports on `err` (the commands whose output is not
+/// diagnostics: json, stats, fmt, frames): the exit status its diagnostics and writes give.
+pub fn run_human(
+    items: &mut dyn Items,
+    sinks: &mut [&mut dyn Sink],
+    err: &mut dyn Write,
+) -> crate::ExitStatus {
+    let mut reporter = Reporter::new(
+        crate::report::Format::Human,
+        crate::report::color_on_stderr(),
+    );
+    let mut tally = Tally::default();
+    let mut report = Reporting {
+        reporter: &mut reporter,
+        tally: &mut tally,
+        out: &mut io::sink(),
+        err: &mut *err,
+    };
+    let ended = run(items, sinks, &mut report);
+    status(ended, &tally, err)
+}
+
+/// The exit status of a run: 2 when writing failed (said on `err`), 1 with errors, else 0.
+pub fn status(ended: Ended, tally: &Tally, err: &mut dyn Write) -> crate::ExitStatus {
+    use crate::ExitStatus;
+    match ended {
+        Ended::Failed(e) => {
+            let _ = writeln!(err, "rib: writing output: {e}");
+            ExitStatus::Trouble
+        }
+        Ended::BrokenPipe => ExitStatus::Clean,
+        Ended::Done | Ended::MaxErrors if tally.errors > 0 => ExitStatus::Errors,
+        Ended::Done | Ended::MaxErrors => ExitStatus::Clean,
+    }
+}
