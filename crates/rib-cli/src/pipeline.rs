@@ -16,12 +16,14 @@ use rib_lexer::ArchiveFile;
 use std::cell::RefCell;
 use std::io::{self, Write};
 
-/// What a sink hands back besides its work: diagnostics, and notes without a code (what the renderer does
-/// not support), each printed right after the item that caused it.
+/// What a sink hands back besides its work, each printed right after the item that caused it: diagnostics,
+/// notes without a code (what the renderer does not support), and errors without a code (a request the
+/// chosen encoding cannot write), which count as errors.
 #[derive(Default)]
 pub struct Out {
     pub diagnostics: Vec<Diagnostic>,
     pub notes: Vec<(Span, String)>,
+    pub errors: Vec<(Span, String)>,
 }
 
 /// A consumer of the stream.
@@ -128,7 +130,13 @@ impl Reporting<'_> {
             }
         }
         for (span, message) in said.notes.drain(..) {
-            self.reporter.note(files, &span, &message, self.err)?;
+            self.reporter
+                .note(files, &span, Severity::Warning, &message, self.err)?;
+        }
+        for (span, message) in said.errors.drain(..) {
+            self.tally.errors += 1;
+            self.reporter
+                .note(files, &span, Severity::Error, &message, self.err)?;
         }
         Ok(go_on)
     }

@@ -157,10 +157,12 @@ fn write_leaves_the_original_intact_on_a_parse_error() {
     let out = rib(&["fmt", "--write", s(&f)], b"");
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
+    // Reported as `rib lint` reports it: the code, the message, the file and place over the source line.
     assert!(
-        err.contains("bad.rib:2:1: error: Sphere expects 4 numbers"),
+        err.contains("E0001") && err.contains("× Sphere expects 4 numbers"),
         "{err}"
     );
+    assert!(err.contains("bad.rib:2:1]"), "{err}");
     assert!(err.contains("not written"), "{err}");
     assert_eq!(std::fs::read(&f).unwrap(), original);
     assert_eq!(

@@ -1,10 +1,10 @@
 //! `rib fmt`: formatted ASCII (or binary, or gzip) RIB, streamed, to standard output, a file, or in place.
 
-use crate::commands::report;
 use crate::input::{self, Input};
+use crate::pipeline::{self, Out, Plain, Sink};
 use crate::ExitStatus;
-use rib_ast::Spanned;
-use rib_writer::blank::blank_lines;
+use rib_ast::{Item, Request, Span, Spanned};
+use rib_writer::blank::{blank_lines, BlankLines};
 use rib_writer::frames::{FrameFilter, FrameSet};
 use rib_writer::{AsciiOptions, Encoding, Format, Indent, ParallelWriter, RibWriter, WriteError};
 use std::cell::RefCell;
@@ -163,9 +163,7 @@ fn threads_pay(format: &Format) -> bool {
 }
 
 /// Opens `path` and formats it into `out`: on this thread, or parsing on this thread and formatting on two
-/// others ([`ParallelWriter`]) where [`threads_pay`]. Every diagnostic is reported; after the first error
-/// nothing more is written (the output is never a file with a request missing from its middle), but the
-/// input is read to its end so that all its errors are reported.
+/// others ([`ParallelWriter`]) where [`threads_pay`].
 fn format_threaded(
     path: &str,
     out: &mut dyn Write,
@@ -189,101 +187,166 @@ fn format_threaded(
             Err(s) => status.max(s),
         };
     }
-    let mut filter = frames.cloned().map(FrameFilter::new);
-    let mut status = ExitStatus::Clean;
-    let mut w = ParallelWriter::new(out, format);
-    let (reader, mut blanks) = blank_lines(input.reader);
-    for item in rib_lexer::Parser::new(reader) {
-        match item {
-            Ok(r) => {
-                let blank = blanks.before(r.span);
-                if status != ExitStatus::Clean || filter.as_mut().is_some_and(|f| !f.keep(&r.value))
-                {
-                    continue;
-                }
-                if blank {
-                    w.blank_line();
-                }
-                if let Err((span, e)) = w.request(r) {
-                    status = status.max(write_failed(e, &input.name, span, err));
-                }
-            }
-            Err(e) => {
-                report(err, &input.name, &e);
-                if e.is_error() {
-                    status = status.max(ExitStatus::Errors);
-                }
-            }
-        }
-    }
-    if let Err((span, e)) = w.finish() {
-        status = status.max(write_failed(e, &input.name, span, err));
+    let (reader, blanks) = blank_lines(input.reader);
+    let mut items = Plain::new(reader, &input.name);
+    let mut sink = Formatter::new(ParallelWriter::new(out, format), Some(blanks), frames);
+    let status = pipeline::run_human(&mut items, &mut [&mut sink], err);
+    if let Err((span, e)) = sink.target.finish() {
+        return status.max(write_failed(e, &input.name, span, err));
     }
     status
 }
 
-/// Parses `input` and writes each request (of the kept frames) to `w`. Every diagnostic is reported; after
-/// the first error nothing more is written (the output is never a file with a request missing from its
-/// middle), but the input is read to its end so that all its errors are reported.
+/// Parses `input` and writes each request (of the kept frames) to `w` (see [`Formatter`]).
 pub fn format_input<W: Write>(
     input: Input,
     w: &mut RibWriter<W>,
     frames: Option<&FrameSet>,
     err: &mut dyn Write,
 ) -> ExitStatus {
-    let mut filter = frames.cloned().map(FrameFilter::new);
-    let mut status = ExitStatus::Clean;
     // Blank lines matter only to ASCII output.
-    let (reader, mut blanks): (Box<dyn Read>, _) = if w.encoding() == Encoding::Ascii {
-        let (r, b) = blank_lines(input.reader);
-        (Box::new(r), Some(b))
+    if w.encoding() == Encoding::Ascii {
+        let (reader, blanks) = blank_lines(input.reader);
+        let mut items = Plain::new(reader, &input.name);
+        let mut sink = Formatter::new(w, Some(blanks), frames);
+        pipeline::run_human(&mut items, &mut [&mut sink], err)
     } else {
-        (input.reader, None)
-    };
-    for item in rib_lexer::Parser::new(reader) {
-        match item {
-            Ok(Spanned { value, span }) => {
-                let blank = blanks.as_mut().is_some_and(|b| b.before(span));
-                if status != ExitStatus::Clean {
-                    continue;
-                }
-                if filter.as_mut().is_some_and(|f| !f.keep(&value)) {
-                    continue;
-                }
-                if blank {
-                    w.blank_line();
-                }
-                match w.request(&value) {
-                    Ok(()) => {}
-                    Err(WriteError::Io(e)) => {
-                        if !broken_pipe(&e) {
-                            let _ = writeln!(err, "rib fmt: writing: {e}");
-                        }
-                        return ExitStatus::Trouble;
-                    }
-                    Err(e) => {
-                        let at = position(&input.name, span);
-                        let _ = writeln!(err, "{at}: error: {e}");
-                        status = ExitStatus::Errors;
-                    }
-                }
+        let mut items = Plain::new(input.reader, &input.name);
+        let mut sink = Formatter::new(w, None, frames);
+        pipeline::run_human(&mut items, &mut [&mut sink], err)
+    }
+}
+
+/// What the formatter writes requests to.
+trait Target {
+    fn blank_line(&mut self);
+    /// Writes one request; an error names the request's span when it is known.
+    fn request(&mut self, r: &Spanned<Request>) -> Result<(), (Option<Span>, WriteError)>;
+    /// Writes one request it is given.
+    fn take(&mut self, r: Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        self.request(&r)
+    }
+    /// Whether it keeps the requests (then it is given them, not lent them).
+    fn keeps(&self) -> bool {
+        false
+    }
+}
+
+impl<W: Write> Target for RibWriter<W> {
+    fn blank_line(&mut self) {
+        RibWriter::blank_line(self)
+    }
+    fn request(&mut self, r: &Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        RibWriter::request(self, &r.value).map_err(|e| (Some(r.span), e))
+    }
+}
+
+impl<W: Write> Target for &mut RibWriter<W> {
+    fn blank_line(&mut self) {
+        RibWriter::blank_line(self)
+    }
+    fn request(&mut self, r: &Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        RibWriter::request(self, &r.value).map_err(|e| (Some(r.span), e))
+    }
+}
+
+impl<W: Write> Target for ParallelWriter<W> {
+    fn blank_line(&mut self) {
+        ParallelWriter::blank_line(self)
+    }
+    fn request(&mut self, r: &Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        ParallelWriter::request(self, r.clone())
+    }
+    fn take(&mut self, r: Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        ParallelWriter::request(self, r)
+    }
+    fn keeps(&self) -> bool {
+        true
+    }
+}
+
+/// `rib fmt` as a sink: each request of the kept frames to its target, with the input's blank lines. After
+/// the first error nothing more is written (the output is never a file with a request missing from its
+/// middle), but the input is read to its end so that all its errors are reported.
+struct Formatter<T: Target> {
+    target: T,
+    blanks: Option<BlankLines>,
+    filter: Option<FrameFilter>,
+    failed: bool,
+}
+
+impl<T: Target> Formatter<T> {
+    fn new(target: T, blanks: Option<BlankLines>, frames: Option<&FrameSet>) -> Self {
+        Formatter {
+            target,
+            blanks,
+            filter: frames.cloned().map(FrameFilter::new),
+            failed: false,
+        }
+    }
+
+    /// Whether `r` is to be written (and the blank line before it, if any).
+    fn wanted(&mut self, r: &Spanned<Request>) -> bool {
+        let blank = self.blanks.as_mut().is_some_and(|b| b.before(r.span));
+        if self.failed || self.filter.as_mut().is_some_and(|f| !f.keep(&r.value)) {
+            return false;
+        }
+        if blank {
+            self.target.blank_line();
+        }
+        true
+    }
+
+    fn written(
+        &mut self,
+        res: Result<(), (Option<Span>, WriteError)>,
+        out: &mut Out,
+    ) -> io::Result<()> {
+        match res {
+            Ok(()) => Ok(()),
+            Err((Some(span), e @ WriteError::Unwritable { .. })) => {
+                self.failed = true;
+                out.errors.push((span, e.to_string()));
+                Ok(())
             }
+            Err((_, WriteError::Io(e))) => Err(e),
+            Err((_, e)) => Err(io::Error::other(e.to_string())),
+        }
+    }
+}
+
+impl<T: Target> Sink for Formatter<T> {
+    fn item(&mut self, item: &Item, out: &mut Out) -> io::Result<()> {
+        match item {
+            Ok(r) if self.wanted(r) => {
+                let res = self.target.request(r);
+                self.written(res, out)
+            }
+            Ok(_) => Ok(()),
             Err(e) => {
-                report(err, &input.name, &e);
-                if e.is_error() {
-                    status = status.max(ExitStatus::Errors);
-                }
+                self.failed |= e.is_error();
+                Ok(())
             }
         }
     }
-    status
-}
-
-fn position(file: &str, span: rib_ast::Span) -> String {
-    if span.line > 0 {
-        format!("{file}:{}:{}", span.line, span.col)
-    } else {
-        format!("{file}: byte {}", span.offset)
+    fn take(&mut self, item: Item, out: &mut Out) -> io::Result<()> {
+        match item {
+            Ok(r) if self.wanted(&r) => {
+                let res = self.target.take(r);
+                self.written(res, out)
+            }
+            Ok(_) => Ok(()),
+            Err(e) => {
+                self.failed |= e.is_error();
+                Ok(())
+            }
+        }
+    }
+    fn keeps_items(&self) -> bool {
+        self.target.keeps()
+    }
+    fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+        Ok(())
     }
 }
 
@@ -397,37 +460,23 @@ fn format_both<A: Write, B: Write>(
     frames: Option<&FrameSet>,
     err: &mut dyn Write,
 ) -> ExitStatus {
-    let mut filter = frames.cloned().map(FrameFilter::new);
-    let mut status = ExitStatus::Clean;
-    let (reader, mut blanks) = blank_lines(input.reader);
-    for item in rib_lexer::Parser::new(reader) {
-        match item {
-            Ok(Spanned { value, span }) => {
-                let blank = blanks.before(span);
-                if status != ExitStatus::Clean || filter.as_mut().is_some_and(|f| !f.keep(&value)) {
-                    continue;
-                }
-                if blank {
-                    w.file.blank_line();
-                    w.plain.blank_line();
-                }
-                let res = w
-                    .file
-                    .request(&value)
-                    .and_then(|()| w.plain.request(&value));
-                if let Err(e) = res {
-                    status = write_failed(e, &input.name, Some(span), err);
-                }
-            }
-            Err(e) => {
-                report(err, &input.name, &e);
-                if e.is_error() {
-                    status = status.max(ExitStatus::Errors);
-                }
-            }
-        }
+    let (reader, blanks) = blank_lines(input.reader);
+    let mut items = Plain::new(reader, &input.name);
+    let mut sink = Formatter::new(w, Some(blanks), frames);
+    pipeline::run_human(&mut items, &mut [&mut sink], err)
+}
+
+impl<A: Write, B: Write> Target for &mut Both<A, B> {
+    fn blank_line(&mut self) {
+        self.file.blank_line();
+        self.plain.blank_line();
     }
-    status
+    fn request(&mut self, r: &Spanned<Request>) -> Result<(), (Option<Span>, WriteError)> {
+        self.file
+            .request(&r.value)
+            .and_then(|()| self.plain.request(&r.value))
+            .map_err(|e| (Some(r.span), e))
+    }
 }
 
 fn write_failed(
@@ -438,7 +487,7 @@ fn write_failed(
 ) -> ExitStatus {
     match (e, span) {
         (e @ WriteError::Unwritable { .. }, Some(span)) => {
-            let _ = writeln!(err, "{}: error: {e}", position(name, span));
+            let _ = writeln!(err, "{}: error: {e}", crate::report::place(name, &span));
             ExitStatus::Errors
         }
         (WriteError::Io(e), _) if broken_pipe(&e) => ExitStatus::Trouble,

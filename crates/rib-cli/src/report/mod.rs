@@ -7,7 +7,7 @@ mod excerpt;
 
 use crate::json::push_str;
 use excerpt::{Report, Sources};
-use ri_validate::Diagnostic;
+use ri_validate::{Diagnostic, Severity};
 use rib_ast::Span;
 use rib_lexer::ArchiveFile;
 use std::fmt::Write as _;
@@ -134,27 +134,35 @@ impl Reporter {
         }
     }
 
-    /// A note without a code (the renderer's word on something it does not support): `file:line:col:
-    /// warning: message` on `err`, or the file's name alone for a note about no place in it.
+    /// A message without a code (the renderer's word on something it does not support, a request the
+    /// output encoding cannot write): `file:line:col: warning: message` on `err`, or the file's name alone
+    /// for a message about no place in it.
     pub fn note(
         &mut self,
         files: &[ArchiveFile],
         span: &Span,
+        severity: Severity,
         message: &str,
         err: &mut dyn Write,
     ) -> io::Result<()> {
         self.line.clear();
         let name = file_name(files, span);
+        let level = severity.name();
         let _ = if *span == Span::default() {
-            writeln!(self.line, "{name}: warning: {message}")
+            writeln!(self.line, "{name}: {level}: {message}")
         } else {
-            writeln!(
-                self.line,
-                "{name}:{}: warning: {message}",
-                ri_validate::position(span)
-            )
+            writeln!(self.line, "{}: {level}: {message}", place(name, span))
         };
         err.write_all(self.line.as_bytes())
+    }
+}
+
+/// `file:line:col`, or `file: byte N` where the span has no line (binary input).
+pub fn place(file: &str, span: &Span) -> String {
+    if span.line > 0 {
+        format!("{file}:{}:{}", span.line, span.col)
+    } else {
+        format!("{file}: byte {}", span.offset)
     }
 }
 
