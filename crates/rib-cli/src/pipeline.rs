@@ -109,8 +109,8 @@ pub enum Ended {
 
 /// The printer and the tally, with where they print.
 pub struct Reporting<'a> {
-    pub reporter: &'a mut Reporter,
-    pub tally: &'a mut Tally,
+    pub reporter: Reporter,
+    pub tally: Tally,
     /// JSON and SARIF diagnostics (standard output).
     pub out: &'a mut dyn Write,
     /// Human reports (standard error).
@@ -294,19 +294,29 @@ pub fn run_human(
     sinks: &mut [&mut dyn Sink],
     err: &mut dyn Write,
 ) -> crate::ExitStatus {
-    let mut reporter = Reporter::new(
-        crate::report::Format::Human,
-        crate::report::color_on_stderr(),
-    );
-    let mut tally = Tally::default();
     let mut report = Reporting {
-        reporter: &mut reporter,
-        tally: &mut tally,
+        reporter: Reporter::new(
+            crate::report::Format::Human,
+            crate::report::color_on_stderr(),
+        ),
+        tally: Tally::default(),
         out: &mut io::sink(),
         err: &mut *err,
     };
     let ended = run(items, sinks, &mut report);
+    let tally = report.tally;
     status(ended, &tally, err)
+}
+
+/// Runs `items` through `sinks` printing nothing (a second pass over an input already reported).
+pub fn run_quiet(items: &mut dyn Items, sinks: &mut [&mut dyn Sink]) -> Ended {
+    let mut report = Reporting {
+        reporter: Reporter::new(crate::report::Format::Human, false),
+        tally: Tally::default(),
+        out: &mut io::sink(),
+        err: &mut io::sink(),
+    };
+    run(items, sinks, &mut report)
 }
 
 /// The exit status of a run: 2 when writing failed (said on `err`), 1 with errors, else 0.

@@ -1,8 +1,10 @@
 //! `rib frames`: the frame blocks of a file, or one standalone RIB per frame.
 
-use crate::commands::report;
+use crate::atomic::AtomicFile;
 use crate::input;
+use crate::pipeline::{self, Out, Plain, Sink};
 use crate::ExitStatus;
+use rib_ast::Item;
 use rib_writer::frames::{FrameTracker, Place};
 use rib_writer::{Format, RibWriter, WriteError};
 use std::collections::HashMap;
@@ -38,35 +40,77 @@ pub struct Frame {
 /// Reads a stream and lists its frame blocks; parse diagnostics are reported to `err`. Returns the frames
 /// and whether there were errors.
 pub fn scan(reader: impl Read, name: &str, err: &mut dyn Write) -> (Vec<Frame>, bool) {
-    let mut tracker = FrameTracker::new();
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut errors = false;
-    for item in rib_lexer::Parser::new(reader) {
-        match item {
-            Ok(r) => {
-                if let Place::Frame { ordinal, number } = tracker.place(&r.value) {
-                    if ordinal == frames.len() {
-                        frames.push(Frame {
-                            number,
-                            start: r.span.offset,
-                            end: r.span.end(),
-                            requests: 0,
-                            closed: false,
-                        });
-                    }
-                    let f = &mut frames[ordinal];
-                    f.requests += 1;
-                    f.end = r.span.end();
-                    f.closed = !tracker.in_frame();
-                }
+    let mut scan = Scan {
+        tracker: FrameTracker::new(),
+        frames: Vec::new(),
+    };
+    let mut items = Plain::new(reader, name);
+    let status = pipeline::run_human(&mut items, &mut [&mut scan], err);
+    (scan.frames, status != ExitStatus::Clean)
+}
+
+/// The frame blocks of a stream, as they go by.
+struct Scan {
+    tracker: FrameTracker,
+    frames: Vec<Frame>,
+}
+
+impl Sink for Scan {
+    fn item(&mut self, item: &Item, _: &mut Out) -> io::Result<()> {
+        let Ok(r) = item else { return Ok(()) };
+        if let Place::Frame { ordinal, number } = self.tracker.place(&r.value) {
+            if ordinal == self.frames.len() {
+                self.frames.push(Frame {
+                    number,
+                    start: r.span.offset,
+                    end: r.span.end(),
+                    requests: 0,
+                    closed: false,
+                });
             }
-            Err(e) => {
-                report(err, name, &e);
-                errors |= e.is_error();
-            }
+            let f = &mut self.frames[ordinal];
+            f.requests += 1;
+            f.end = r.span.end();
+            f.closed = !self.tracker.in_frame();
         }
+        Ok(())
     }
-    (frames, errors)
+    fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// `--split`'s writing pass: each request to the files of the frames `first..` it belongs to (a request
+/// outside every frame to all of them).
+struct Split {
+    tracker: FrameTracker,
+    first: usize,
+    files: Vec<(RibWriter<std::fs::File>, AtomicFile)>,
+}
+
+impl Sink for Split {
+    fn item(&mut self, item: &Item, _: &mut Out) -> io::Result<()> {
+        let Ok(r) = item else { return Ok(()) };
+        let res: Result<(), WriteError> = match self.tracker.place(&r.value) {
+            Place::Outside => self
+                .files
+                .iter_mut()
+                .try_for_each(|(w, _)| w.request(&r.value)),
+            Place::Frame { ordinal, .. }
+                if (self.first..self.first + self.files.len()).contains(&ordinal) =>
+            {
+                self.files[ordinal - self.first].0.request(&r.value)
+            }
+            Place::Frame { .. } => Ok(()),
+        };
+        res.map_err(|e| match e {
+            WriteError::Io(e) => e,
+            e => io::Error::other(e.to_string()),
+        })
+    }
+    fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+        Ok(())
+    }
 }
 
 /// Runs `rib frames`.
@@ -212,22 +256,18 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
                 }
             }
         }
-        let mut tracker = FrameTracker::new();
-        for item in rib_lexer::Parser::new(reader) {
-            let Ok(r) = item else { continue };
-            let res: Result<(), WriteError> = match tracker.place(&r.value) {
-                Place::Outside => files.iter_mut().try_for_each(|(w, _)| w.request(&r.value)),
-                Place::Frame { ordinal, .. } if (first..last).contains(&ordinal) => {
-                    files[ordinal - first].0.request(&r.value)
-                }
-                Place::Frame { .. } => Ok(()),
-            };
-            if let Err(e) = res {
-                let _ = writeln!(err, "rib frames: {name}: {e}");
-                return ExitStatus::Trouble;
-            }
+        let mut sink = Split {
+            tracker: FrameTracker::new(),
+            first,
+            files,
+        };
+        // The first pass refused a stream with errors: this one reports nothing again.
+        let mut items = Plain::new(reader, &name);
+        if let pipeline::Ended::Failed(e) = pipeline::run_quiet(&mut items, &mut [&mut sink]) {
+            let _ = writeln!(err, "rib frames: {name}: {e}");
+            return ExitStatus::Trouble;
         }
-        for (w, t) in files {
+        for (w, t) in sink.files {
             let target = t.target().to_path_buf();
             if let Err(e) = w.finish().and_then(|_| t.commit()) {
                 let _ = writeln!(err, "rib frames: {}: {e}", target.display());

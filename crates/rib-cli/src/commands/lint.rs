@@ -100,22 +100,26 @@ pub fn run_inputs(
     err: &mut dyn Write,
 ) -> ExitStatus {
     let mut status = ExitStatus::Clean;
-    let mut printer = Reporter::new(opts.format, opts.color);
-    let mut tally = Tally {
-        deny_warnings: opts.deny_warnings,
-        max_errors: opts.max_errors,
-        ..Tally::default()
+    let mut report = Reporting {
+        reporter: Reporter::new(opts.format, opts.color),
+        tally: Tally {
+            deny_warnings: opts.deny_warnings,
+            max_errors: opts.max_errors,
+            ..Tally::default()
+        },
+        out,
+        err,
     };
     let mut files = 0usize;
-    if printer.begin(out).is_err() {
+    if report.reporter.begin(report.out).is_err() {
         return ExitStatus::Trouble;
     }
     for inp in inputs {
-        let Some(inp) = super::opened(inp, err, &mut status) else {
+        let Some(inp) = super::opened(inp, report.err, &mut status) else {
             continue;
         };
         files += 1;
-        printer.next_input();
+        report.reporter.next_input();
         let mut lint = Lint(Validator::new(Options {
             fragment: opts.fragment,
             follow_archives: true,
@@ -133,49 +137,48 @@ pub fn run_inputs(
             dir,
             opts.archive_path.clone(),
         );
-        let mut report = Reporting {
-            reporter: &mut printer,
-            tally: &mut tally,
-            out: &mut *out,
-            err: &mut *err,
-        };
         match pipeline::run(&mut items, &mut [&mut lint], &mut report) {
             Ended::Done => {}
             Ended::MaxErrors => {
+                let n = report.tally.errors;
                 let _ = writeln!(
-                    err,
-                    "rib lint: stopping after {} error{} (--max-errors)",
-                    tally.errors,
-                    plural(tally.errors)
+                    report.err,
+                    "rib lint: stopping after {n} error{} (--max-errors)",
+                    plural(n)
                 );
                 break;
             }
             Ended::BrokenPipe => return status,
             Ended::Failed(e) => {
-                let _ = writeln!(err, "rib: writing output: {e}");
+                let _ = writeln!(report.err, "rib: writing output: {e}");
                 return ExitStatus::Trouble;
             }
         }
     }
+    let Tally {
+        errors, warnings, ..
+    } = report.tally;
     if opts.format != Format::Human {
-        if let Err(e) = printer.end(out).and_then(|_| out.flush()) {
+        if let Err(e) = report
+            .reporter
+            .end(report.out)
+            .and_then(|_| report.out.flush())
+        {
             if e.kind() != io::ErrorKind::BrokenPipe {
-                let _ = writeln!(err, "rib: writing output: {e}");
+                let _ = writeln!(report.err, "rib: writing output: {e}");
                 return ExitStatus::Trouble;
             }
         }
-    } else if tally.errors + tally.warnings > 0 {
+    } else if errors + warnings > 0 {
         let _ = writeln!(
-            err,
-            "rib lint: {} error{}, {} warning{} in {files} file{}",
-            tally.errors,
-            plural(tally.errors),
-            tally.warnings,
-            plural(tally.warnings),
+            report.err,
+            "rib lint: {errors} error{}, {warnings} warning{} in {files} file{}",
+            plural(errors),
+            plural(warnings),
             plural(files)
         );
     }
-    if tally.errors > 0 {
+    if errors > 0 {
         status = status.max(ExitStatus::Errors);
     }
     status
