@@ -16,14 +16,35 @@ use rib_lexer::ArchiveFile;
 use std::cell::RefCell;
 use std::io::{self, Write};
 
-/// What a sink hands back besides its work, each printed right after the item that caused it: diagnostics,
-/// notes without a code (what the renderer does not support), and errors without a code (a request the
-/// chosen encoding cannot write), which count as errors.
+/// What a sink hands back besides its work, printed right after the item that caused it: diagnostics first,
+/// then the other messages in the order they were said.
 #[derive(Default)]
 pub struct Out {
     pub diagnostics: Vec<Diagnostic>,
-    pub notes: Vec<(Span, String)>,
-    pub errors: Vec<(Span, String)>,
+    pub messages: Vec<Message>,
+}
+
+/// A message without a code.
+pub enum Message {
+    /// `file:line:col: warning: ...` (what the renderer does not support) or `error: ...` (a request the
+    /// output encoding cannot write; counted as an error).
+    Note(Span, Severity, String),
+    /// A line for standard error as it is (`--stats`, an output that could not be written).
+    Line(String),
+}
+
+impl Out {
+    pub fn warn(&mut self, span: Span, message: String) {
+        self.messages
+            .push(Message::Note(span, Severity::Warning, message));
+    }
+    pub fn error(&mut self, span: Span, message: String) {
+        self.messages
+            .push(Message::Note(span, Severity::Error, message));
+    }
+    pub fn line(&mut self, line: String) {
+        self.messages.push(Message::Line(line));
+    }
 }
 
 /// A consumer of the stream.
@@ -129,14 +150,17 @@ impl Reporting<'_> {
                 break;
             }
         }
-        for (span, message) in said.notes.drain(..) {
-            self.reporter
-                .note(files, &span, Severity::Warning, &message, self.err)?;
-        }
-        for (span, message) in said.errors.drain(..) {
-            self.tally.errors += 1;
-            self.reporter
-                .note(files, &span, Severity::Error, &message, self.err)?;
+        for m in said.messages.drain(..) {
+            match m {
+                Message::Note(span, severity, text) => {
+                    if severity == Severity::Error {
+                        self.tally.errors += 1;
+                    }
+                    self.reporter
+                        .note(files, &span, severity, &text, self.err)?;
+                }
+                Message::Line(line) => writeln!(self.err, "{line}")?,
+            }
         }
         Ok(go_on)
     }

@@ -286,8 +286,13 @@ fn read_archive_is_followed_beside_the_file_and_its_messages_name_it() {
         e.contains("geo.rib:1:1: warning: surface shader \"wood\""),
         "{e}"
     );
+    // As `rib lint` shows it: the code, the message and the source line under it.
     assert!(
-        e.contains("main.rib:4:1: warning[W0004]: ReadArchive \"missing.rib\""),
+        e.contains("W0004") && e.contains("⚠ ReadArchive \"missing.rib\": archive not found"),
+        "{e}"
+    );
+    assert!(
+        e.contains("main.rib:4:1]") && e.contains("4 │ ReadArchive \"missing.rib\""),
         "{e}"
     );
     let (_, buf) = decode_png(&out);
@@ -313,10 +318,8 @@ fn read_archive_is_followed_beside_the_file_and_its_messages_name_it() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let e = text(&o.stderr);
-    let warned = e
-        .lines()
-        .filter(|l| l.contains("warning") && l.contains("loop.rib"));
-    assert_eq!(warned.count(), 1, "{e}");
+    assert_eq!(e.matches("W0004").count(), 1, "{e}");
+    assert!(e.contains("an include cycle"), "{e}");
 }
 
 #[test]
@@ -448,4 +451,24 @@ Surface \"constant\"\nProcedural \"RunProgram\" [\"echo Sphere 2 -2 2 360\" \"\"
         buf.chunks(4).all(|p| p[3] == 255),
         "the sphere covers the frame"
     );
+}
+
+#[test]
+fn an_error_is_shown_over_its_source_line_as_rib_lint_shows_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let main = dir.path().join("bad.rib");
+    std::fs::write(
+        &main,
+        "Format 4 4 1\nWorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    )
+    .unwrap();
+    let o = rib_in(dir.path(), &["render", "bad.rib"], b"");
+    assert_eq!(o.status.code(), Some(1));
+    let e = text(&o.stderr);
+    let lint = rib_in(dir.path(), &["lint", "bad.rib"], b"");
+    let shown = text(&lint.stderr);
+    // The report of the unclosed block, with the line it names under it, is the same in both.
+    let report = shown.split("rib lint:").next().unwrap();
+    assert!(report.contains("3 │ AttributeBegin"), "{shown}");
+    assert!(e.contains(report), "render:\n{e}\nlint:\n{shown}");
 }

@@ -306,7 +306,7 @@ impl<T: Target> Formatter<T> {
             Ok(()) => Ok(()),
             Err((Some(span), e @ WriteError::Unwritable { .. })) => {
                 self.failed = true;
-                out.errors.push((span, e.to_string()));
+                out.error(span, e.to_string());
                 Ok(())
             }
             Err((_, WriteError::Io(e))) => Err(e),

@@ -2,10 +2,12 @@
 //! Display outputs (format by the name's extension; see `mini_render::film`).
 
 use crate::input;
+use crate::pipeline::{self, Out, Reporting, Sink, Tally};
+use crate::report::Reporter;
 use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
-use ri_validate::{position, Severity};
+use rib_ast::Item;
 use rib_lexer::{Expander, Parser};
 use std::io::IsTerminal;
 use std::io::Write;
@@ -228,7 +230,6 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         },
     };
     let main_name = inp.name.clone();
-    let mut r = Renderer::new(settings);
     // ReadArchive is followed in place by the input layer (beside the including file first).
     let dir = match inp.name.as_str() {
         "<stdin>" => PathBuf::from("."),
@@ -237,67 +238,35 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             .map(|p| p.to_path_buf())
             .unwrap_or_default(),
     };
-    let mut parser = Expander::new(Parser::new(inp.reader), &inp.name, dir, Vec::new());
-    let mut events = Vec::new();
-    let mut status = ExitStatus::Clean;
-    let mut rendered = 0usize;
-    let mut since = Instant::now();
-    let mut done = false;
-    while !done {
-        if !parser.next_with(|item| r.item(item, &mut events)) {
-            r.finish(&mut events);
-            done = true;
-        }
-        for e in events.drain(..) {
-            let file_of = |s: &rib_ast::Span| {
-                parser
-                    .files()
-                    .get(s.file as usize)
-                    .map_or(main_name.clone(), |f| f.name.clone())
-            };
-            match e {
-                Event::Diagnostic(d) => {
-                    let name = file_of(&d.span);
-                    let level = match d.severity {
-                        Severity::Error => "error",
-                        Severity::Warning => "warning",
-                    };
-                    let _ = writeln!(
-                        err,
-                        "{name}:{}: {level}[{}]: {}",
-                        position(&d.span),
-                        d.code.code,
-                        d.message
-                    );
-                }
-                Event::Warning(w) => {
-                    let name = file_of(&w.span);
-                    let at = if w.span == rib_ast::Span::default() {
-                        name.clone()
-                    } else {
-                        format!("{name}:{}", position(&w.span))
-                    };
-                    let _ = writeln!(err, "{at}: warning: {}", w.message);
-                }
-                Event::Frame(f) => {
-                    let read = since
-                        .elapsed()
-                        .saturating_sub(f.stats.split + f.stats.sample);
-                    if write_frame(args, &f, rendered, read, err).is_err() {
-                        status = ExitStatus::Trouble;
-                    }
-                    rendered += 1;
-                    since = Instant::now();
-                }
-            }
-        }
+    let mut items = Expander::new(Parser::new(inp.reader), &inp.name, dir, Vec::new());
+    let mut sink = Render {
+        renderer: Renderer::new(settings),
+        args,
+        events: Vec::new(),
+        rendered: 0,
+        since: Instant::now(),
+        write_failed: false,
+    };
+    let mut report = Reporting {
+        reporter: Reporter::new(
+            crate::report::Format::Human,
+            crate::report::color_on_stderr(),
+        ),
+        tally: Tally::default(),
+        out: &mut std::io::sink(),
+        err: &mut *err,
+    };
+    let ended = pipeline::run(&mut items, &mut [&mut sink], &mut report);
+    let mut status = pipeline::status(ended, &report.tally, err);
+    if sink.write_failed {
+        status = ExitStatus::Trouble;
     }
     let name = main_name;
-    if r.had_errors() {
+    if sink.renderer.had_errors() {
         let _ = writeln!(err, "{name}: not rendered further: the input has errors");
         return status.max(ExitStatus::Errors);
     }
-    if rendered == 0 {
+    if sink.rendered == 0 {
         let what = match args.frame {
             Some(n) => format!("no frame numbered {n}"),
             None => "no WorldBegin/WorldEnd block".to_string(),
@@ -308,13 +277,62 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     status
 }
 
+/// The renderer as a sink: its diagnostics and notes go to the one printer, each frame to its outputs.
+struct Render<'a> {
+    renderer: Renderer,
+    args: &'a Args,
+    events: Vec<Event>,
+    rendered: usize,
+    /// When the frame being read began (for --stats).
+    since: Instant,
+    write_failed: bool,
+}
+
+impl Render<'_> {
+    fn events(&mut self, out: &mut Out) {
+        for e in self.events.drain(..) {
+            match e {
+                Event::Diagnostic(d) => out.diagnostics.push(d),
+                Event::Warning(w) => out.warn(w.span, w.message),
+                Event::Frame(f) => {
+                    let read = self
+                        .since
+                        .elapsed()
+                        .saturating_sub(f.stats.split + f.stats.sample);
+                    if write_frame(self.args, &f, self.rendered, read, out).is_err() {
+                        self.write_failed = true;
+                    }
+                    self.rendered += 1;
+                    self.since = Instant::now();
+                }
+            }
+        }
+    }
+}
+
+impl Sink for Render<'_> {
+    fn item(&mut self, item: &Item, out: &mut Out) -> std::io::Result<()> {
+        self.renderer.item(item, &mut self.events);
+        self.events(out);
+        Ok(())
+    }
+    fn finish(&mut self, out: &mut Out) -> std::io::Result<()> {
+        self.renderer.finish(&mut self.events);
+        self.events(out);
+        Ok(())
+    }
+    fn reports_parse_errors(&self) -> bool {
+        true
+    }
+}
+
 /// Writes a frame's outputs; `read` is the time spent reading and building its scene (for --stats).
 fn write_frame(
     args: &Args,
     frame: &Frame,
     rendered: usize,
     read: Duration,
-    err: &mut dyn Write,
+    out: &mut Out,
 ) -> Result<(), ()> {
     let t0 = Instant::now();
     let mut displays = frame.displays.clone();
@@ -356,14 +374,13 @@ fn write_frame(
             ..frame.film
         };
         if let Err(e) = film::write(&frame.image, &film, &path, format, d.channels) {
-            let _ = writeln!(err, "rib: {}: {e}", path.display());
+            out.line(format!("rib: {}: {e}", path.display()));
             ok = false;
         }
     }
     if args.stats {
         let s = &frame.stats;
-        let _ = writeln!(
-            err,
+        out.line(format!(
             "frame {}: read and build {:.3} s, split {:.3} s, buckets {:.3} s, output {:.3} s; {} pieces, {} grids, \
              {} micropolygons, {} samples, {} sample tests",
             frame.number.map_or("-".to_string(), |n| n.to_string()),
@@ -376,9 +393,9 @@ fn write_frame(
             s.micropolygons,
             s.samples,
             s.sample_tests
-        );
+        ));
         if let Some(kb) = peak_rss_kb() {
-            let _ = writeln!(err, "peak memory (RSS): {:.1} MB", kb as f64 / 1024.0);
+            out.line(format!("peak memory (RSS): {:.1} MB", kb as f64 / 1024.0));
         }
     }
     if ok {
