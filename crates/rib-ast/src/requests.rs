@@ -3,8 +3,128 @@
 //! Sources: RIB-FACTS §3.1 (RISpec 3.2 catalogue), §3.4 (PRMan extensions), §4.3 (modes), §4.4 (motion table).
 
 use crate::modes::{BlockKind, BlockRole, Modes};
-use crate::table::{flags, ArgSpec, ArgType, RequestSpec};
 use crate::value::{Arg, ArgField, ArgRef, BasisValue, Handle, ParamList, RString, Value};
+
+// The request table's types: what each entry of `REQUESTS` (at the bottom of this file) says of its
+// request. They live beside the table so that the table and its types form one module (`table.rs` finds
+// requests by name over them).
+
+/// The type of a positional argument (RIB-FACTS §3 notation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ArgType {
+    /// `i`: an integer token.
+    Int,
+    /// `f`: an integer or real token.
+    Float,
+    /// One float of a fixed group that may be written with or without brackets (§1.7 rules 1-2).
+    GroupFloat,
+    /// `s`: a string token; never bracketed (§1.7 rule 5).
+    Str,
+    /// `h`: an integer or a string (§1.7 rule 7).
+    Handle,
+    /// `[i]`: a bracketed integer array.
+    Ints,
+    /// `[f]`: a bracketed float array.
+    Floats,
+    /// Color/Opacity: `ncomps` floats, bracketed or loose (§1.7 rule 2).
+    LooseFloats,
+    /// `[s]`: a bracketed string array.
+    Strs,
+    /// `M16`: 16 floats in brackets (§1.7 rule 3).
+    Matrix,
+    /// A bounding box: 6 floats in brackets.
+    Bound,
+    /// A basis name or a bracketed 16-float matrix (§1.7 rule 4).
+    Basis,
+}
+
+impl ArgType {
+    /// How an argument of this type is described in a message ("a string", "16 numbers in brackets").
+    pub const fn describe(self) -> &'static str {
+        match self {
+            ArgType::Int => "an integer",
+            ArgType::Float | ArgType::GroupFloat => "a number",
+            ArgType::Str => "a string",
+            ArgType::Handle => "an integer or string handle",
+            ArgType::Ints => "an array of integers",
+            ArgType::Floats => "an array of numbers",
+            ArgType::LooseFloats => "numbers",
+            ArgType::Strs => "an array of strings",
+            ArgType::Matrix => "a matrix of 16 numbers in brackets",
+            ArgType::Bound => "a bound of 6 numbers in brackets",
+            ArgType::Basis => "a basis name or a matrix of 16 numbers",
+        }
+    }
+}
+
+/// One positional argument of a request.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArgSpec {
+    pub name: &'static str,
+    pub ty: ArgType,
+    /// Part of an optional tail: either all optional arguments are given or none (e.g. `DepthOfField`).
+    pub optional: bool,
+}
+
+/// Per-request flags.
+pub mod flags {
+    /// An option, frozen at WorldBegin (RIB-FACTS §4.5).
+    pub const OPTION: u16 = 1;
+    /// May stand in a motion block (the seed's "Moving Commands" table, RIB-FACTS §4.4).
+    pub const MOTION: u16 = 1 << 1;
+    /// A geometric primitive.
+    pub const PRIMITIVE: u16 = 1 << 2;
+    /// An Ri call with no RIB keyword (ArchiveRecord, whose RIB form is a comment).
+    pub const NO_BINDING: u16 = 1 << 3;
+    /// Not in RISpec 3.2: a PRMan (or other renderer's) extension, or a RISpec 3.1 leftover.
+    pub const EXTENSION: u16 = 1 << 4;
+}
+
+/// Everything the toolkit knows about one request.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RequestSpec {
+    pub id: RequestId,
+    /// The RIB keyword (case-sensitive).
+    pub name: &'static str,
+    pub args: &'static [ArgSpec],
+    /// Whether a parameter list follows the positional arguments.
+    pub params: bool,
+    /// The modes the request is legal in (RIB-FACTS §4.3).
+    pub modes: Modes,
+    pub block: BlockRole,
+    pub flags: u16,
+}
+
+impl RequestSpec {
+    pub const fn is_option(&self) -> bool {
+        self.flags & flags::OPTION != 0
+    }
+    pub const fn motion_ok(&self) -> bool {
+        self.flags & flags::MOTION != 0
+    }
+    pub const fn is_primitive(&self) -> bool {
+        self.flags & flags::PRIMITIVE != 0
+    }
+    pub const fn has_binding(&self) -> bool {
+        self.flags & flags::NO_BINDING == 0
+    }
+    pub const fn is_extension(&self) -> bool {
+        self.flags & flags::EXTENSION != 0
+    }
+    /// Number of positional arguments that must be present.
+    pub fn required_args(&self) -> usize {
+        self.args.iter().filter(|a| !a.optional).count()
+    }
+}
+
+impl RequestId {
+    pub fn spec(self) -> &'static RequestSpec {
+        &REQUESTS[self as usize]
+    }
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+}
 
 /// Large, rare requests are boxed so that `Request` stays small to move.
 macro_rules! slot {

@@ -1,31 +1,14 @@
 //! The per-stream definition tables: encoded requests (0314 defines, 0246 refers) and defined strings (0315/0316
 //! define, 0317/0320 refer). RIB-FACTS §2.2 and §8 item 3.
 
-use crate::error::{BinError, Octal};
+use crate::error::BinError;
+pub use crate::error::Define;
 use rib_ast::{lookup, RString, RequestId};
-use std::fmt;
 
 /// The most bytes of names and strings a [`Definitions`] holds at once (64 MiB): defined strings are meant
 /// for parameter tokens and shader names, and the bound keeps a stream of definitions from growing memory
 /// without limit. Going over it is a `limitcheck` error.
 pub const MAX_DEFINED_BYTES: usize = 64 << 20;
-
-/// A definition opened by 0314 (request code) or 0315/0316 (string number), completed by the string token
-/// that follows it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Define {
-    Request(u8),
-    String(u16),
-}
-
-impl fmt::Display for Define {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match *self {
-            Define::Request(c) => write!(f, "the definition of request code {c} ({})", Octal(c)),
-            Define::String(n) => write!(f, "the definition of string {n}"),
-        }
-    }
-}
 
 /// The name bound to a request code: a request of the table, or a name the table does not know (kept as
 /// written, so that an unknown extension reads back as an unknown request).

@@ -1,6 +1,5 @@
 //! Errors of binary RIB decoding and of the definition tables. The caller adds the byte offset.
 
-use crate::defs::Define;
 use std::fmt;
 
 /// What went wrong with a binary token or a reference to a definition (RIB-FACTS §2.2, §1.9).
@@ -184,3 +183,20 @@ impl fmt::Display for BinError {
 }
 
 impl std::error::Error for BinError {}
+
+/// A definition opened by 0314 (request code) or 0315/0316 (string number), completed by the string token
+/// that follows it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Define {
+    Request(u8),
+    String(u16),
+}
+
+impl fmt::Display for Define {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Define::Request(c) => write!(f, "the definition of request code {c} ({})", Octal(c)),
+            Define::String(n) => write!(f, "the definition of string {n}"),
+        }
+    }
+}
