@@ -4,7 +4,8 @@
 //! folder is not there.
 
 use rib_ast::{Handle, Request, Value};
-use rib_lexer::{Parser, Severity, Source};
+use rib_input::Source;
+use rib_lexer::{Parser, Severity};
 use std::path::{Path, PathBuf};
 
 /// Files with errors, how many, and a phrase every one of their error messages contains.

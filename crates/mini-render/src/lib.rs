@@ -68,7 +68,7 @@ pub struct Settings {
     /// Render only the frame with this number (FrameBegin's, or the ordinal of a world block without one).
     pub frame: Option<i32>,
     pub run: RunSettings,
-    /// The items come through `rib_lexer::Expander`, which follows ReadArchive in place (the validator is
+    /// The items come through `rib_input::Expander`, which follows ReadArchive in place (the validator is
     /// told so); without it a ReadArchive is one warning and its archive is not read.
     pub follow_archives: bool,
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
@@ -109,7 +109,7 @@ pub struct Renderer {
     diags: Vec<Diagnostic>,
     errors: bool,
     /// RunProgram's programs, started once per command.
-    programs: rib_lexer::procedural::Programs,
+    programs: rib_input::procedural::Programs,
     /// Nesting of procedural expansions and inline-archive replays (capped at MAX_EXPANSION_DEPTH).
     depth: usize,
     /// Inline archives (ArchiveBegin "name" … ArchiveEnd): their items, replayed by ReadArchive "name".
@@ -136,7 +136,7 @@ impl Renderer {
             settings,
             diags: Vec::new(),
             errors: false,
-            programs: rib_lexer::procedural::Programs::new(),
+            programs: rib_input::procedural::Programs::new(),
             depth: 0,
             inline: std::collections::HashMap::new(),
             recording: None,
@@ -266,7 +266,7 @@ impl Renderer {
                     .map(|d| d.as_path())
                     .collect();
                 dirs.push(std::path::Path::new("."));
-                let found = rib_lexer::archive::candidates(std::path::Path::new(&file), &dirs)
+                let found = rib_input::archive::candidates(std::path::Path::new(&file), &dirs)
                     .into_iter()
                     .find(|p| p.is_file());
                 let Some(found) = found else {
@@ -278,7 +278,7 @@ impl Renderer {
                     self.flush_warnings(out);
                     return;
                 };
-                let source = match rib_lexer::Source::open(&found) {
+                let source = match rib_input::Source::open(&found) {
                     Ok(s) => s,
                     Err(e) => {
                         self.state.warn(
@@ -295,7 +295,7 @@ impl Renderer {
                 let name = found.display().to_string();
                 self.nested(span, out, move |me, out| {
                     let items =
-                        rib_lexer::Expander::new(rib_lexer::Parser::new(source), &name, dir, extra);
+                        rib_input::Expander::new(rib_lexer::Parser::new(source), &name, dir, extra);
                     for it in items {
                         me.item(&it, out);
                     }

@@ -462,7 +462,7 @@ fn shared_corpus_scenes_with_motion_or_depth_of_field_render_without_a_warning_a
         };
         let mut r = Renderer::new(settings);
         let mut events = Vec::new();
-        let src = rib_lexer::Source::new(std::io::Cursor::new(bytes)).unwrap();
+        let src = rib_input::Source::new(std::io::Cursor::new(bytes)).unwrap();
         for item in rib_lexer::Parser::new(src) {
             r.item(&item, &mut events);
         }

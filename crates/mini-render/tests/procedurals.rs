@@ -19,7 +19,7 @@ fn render(src: &str, settings: Settings) -> (Frame, Vec<String>) {
         ..settings
     });
     let mut events = Vec::new();
-    let items = rib_lexer::Expander::new(
+    let items = rib_input::Expander::new(
         rib_lexer::Parser::from_bytes(src.as_bytes()),
         "<test>",
         std::env::temp_dir(),

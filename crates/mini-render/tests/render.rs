@@ -457,7 +457,7 @@ fn shared_corpus_scenes_that_render_standalone_render_without_nan() {
         };
         let mut r = mini_render::Renderer::new(settings);
         let mut events = Vec::new();
-        let src = rib_lexer::Source::new(std::io::Cursor::new(bytes)).unwrap();
+        let src = rib_input::Source::new(std::io::Cursor::new(bytes)).unwrap();
         for item in rib_lexer::Parser::new(src) {
             r.item(&item, &mut events);
         }

@@ -38,7 +38,7 @@ fn lint(b: Bencher) {
             ..Options::default()
         });
         let mut out = Vec::new();
-        let parser = rib_lexer::Expander::new(
+        let parser = rib_input::Expander::new(
             Parser::from_bytes(divan::black_box(data)),
             "big.rib",
             std::path::PathBuf::from("."),

@@ -39,7 +39,7 @@ pub fn lint_bytes(bytes: &[u8], options: Options) -> Vec<Diagnostic> {
     let parser = rib_lexer::Parser::from_bytes(bytes);
     if options.follow_archives {
         let dir = std::env::current_dir().unwrap_or_default();
-        for item in rib_lexer::Expander::new(parser, "<bytes>", dir, Vec::new()) {
+        for item in rib_input::Expander::new(parser, "<bytes>", dir, Vec::new()) {
             v.item(&item, &mut out);
         }
     } else {

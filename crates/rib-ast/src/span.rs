@@ -1,7 +1,7 @@
 /// Where something was read: a byte range in the decoded stream (after gzip inflation), with the 1-based line
 /// and byte column of its start for ASCII input (0 where the start is not on a line, as in binary input), and
 /// the file it is in: 0 for the stream being read, another number for an archive that stream read (the input
-/// layer's file table, `rib_lexer::archive`, gives its path and where it was read from).
+/// layer's file table, `rib_input::archive`, gives its path and where it was read from).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Span {
     pub offset: u64,

@@ -1,6 +1,6 @@
-//! Opening inputs: files or standard input (`-`), gzip inflated by its magic bytes (rib_lexer::Source).
+//! Opening inputs: files or standard input (`-`), gzip inflated by its magic bytes (rib_input::Source).
 
-use rib_lexer::Source;
+use rib_input::Source;
 use std::io::{self, Read};
 use std::path::Path;
 

@@ -9,7 +9,7 @@
 use crate::json::push_str;
 use ri_validate::{Diagnostic, Severity, CODES};
 use rib_ast::Span;
-use rib_lexer::ArchiveFile;
+use rib_input::ArchiveFile;
 use std::fmt::Write as _;
 
 /// The SARIF level of a severity.
@@ -119,7 +119,7 @@ pub fn push_result(s: &mut String, files: &[ArchiveFile], d: &Diagnostic, first:
     s.push_str("},\"locations\":[");
     push_location(s, files, &d.span, None);
     s.push(']');
-    let chain = rib_lexer::archive::chain(files, &d.span);
+    let chain = rib_input::archive::chain(files, &d.span);
     if !d.labels.is_empty() || !chain.is_empty() {
         s.push_str(",\"relatedLocations\":[");
         let mut first = true;

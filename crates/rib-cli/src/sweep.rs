@@ -419,7 +419,7 @@ pub fn render_setting(
     let started = std::time::Instant::now();
     let mut r = Renderer::new(settings);
     let mut events = Vec::new();
-    let parser = rib_lexer::Expander::new(
+    let parser = rib_input::Expander::new(
         rib_lexer::Parser::from_bytes(bytes),
         "<sweep>",
         dir.to_path_buf(),

@@ -91,28 +91,6 @@ fn number_run_nom(b: Bencher) {
     });
 }
 
-/// The same file gzip-compressed (level 6): inflate and parse. Counter: bytes of the decoded stream.
-#[divan::bench(sample_count = 10)]
-fn gzip_parse(b: Bencher) {
-    static GZ: OnceLock<Vec<u8>> = OnceLock::new();
-    let data = input();
-    let gz = GZ.get_or_init(|| {
-        use std::io::Write;
-        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(6));
-        e.write_all(data).unwrap();
-        e.finish().unwrap()
-    });
-    b.counter(BytesCount::of_slice(data)).bench(|| {
-        let src =
-            rib_lexer::Source::new(std::io::Cursor::new(divan::black_box(gz.as_slice()))).unwrap();
-        let mut n = 0usize;
-        for item in Parser::new(src) {
-            n += item.is_ok() as usize;
-        }
-        n
-    });
-}
-
 /// The binary decoder alone over the same requests encoded as binary (tokens, float arrays converted, no
 /// requests built): what `rib_binary::decode` costs, against the ASCII `parse` of the same requests.
 #[divan::bench(sample_count = 10)]

@@ -3,7 +3,8 @@
 //! idempotent byte for byte.
 
 use rib_ast::Request;
-use rib_lexer::{Parser, Source};
+use rib_input::Source;
+use rib_lexer::Parser;
 use rib_writer::{AsciiOptions, Encoding, Format, Indent, RibWriter};
 use std::path::{Path, PathBuf};
 

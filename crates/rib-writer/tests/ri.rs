@@ -206,7 +206,7 @@ fn binary_and_gzip_contexts_read_back() {
     let g = std::fs::read(&gz).unwrap();
     assert_eq!(&g[..2], &[0x1f, 0x8b]);
     let read = |bytes: Vec<u8>| -> Vec<String> {
-        let src = rib_lexer::Source::new(std::io::Cursor::new(bytes)).unwrap();
+        let src = rib_input::Source::new(std::io::Cursor::new(bytes)).unwrap();
         rib_lexer::Parser::new(src)
             .map(|i| format!("{:?}", i.unwrap().value))
             .collect()

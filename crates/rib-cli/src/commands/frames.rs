@@ -159,7 +159,7 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
             Some(t) => {
                 let mut t = t.try_clone()?;
                 t.rewind()?;
-                let src = rib_lexer::Source::new(t)?;
+                let src = rib_input::Source::new(t)?;
                 Ok(("<stdin>".into(), Box::new(src)))
             }
             None => input::open(path).map(|i| (i.name, i.reader)),

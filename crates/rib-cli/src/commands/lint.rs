@@ -7,7 +7,8 @@ use crate::json::push_str;
 use crate::ExitStatus;
 use ri_validate::{Diagnostic, Options, Severity, Validator};
 use rib_ast::Span;
-use rib_lexer::{ArchiveFile, Expander, Parser};
+use rib_input::{ArchiveFile, Expander};
+use rib_lexer::Parser;
 use std::collections::HashMap;
 use std::fmt::{self, Write as _};
 use std::fs::File;
@@ -53,7 +54,7 @@ impl Default for LintOptions {
 }
 
 /// `rib lint`: exit status 0 with no errors, 1 with errors, 2 when an input could not be opened or output
-/// could not be written. ReadArchive is followed (rib_lexer::Expander); lint never runs anything the input
+/// could not be written. ReadArchive is followed (rib_input::Expander); lint never runs anything the input
 /// names (RunProgram and DynamicLoad are data).
 pub fn run(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
@@ -270,7 +271,7 @@ fn location(files: &[ArchiveFile], span: &Span) -> String {
 
 /// The include chain of a diagnostic in an archive: one note a ReadArchive, innermost first.
 fn push_chain(s: &mut String, files: &[ArchiveFile], d: &Diagnostic) {
-    for from in rib_lexer::archive::chain(files, &d.span) {
+    for from in rib_input::archive::chain(files, &d.span) {
         let _ = writeln!(
             s,
             "  note: in the archive read at {}",
@@ -331,7 +332,7 @@ fn push_json(s: &mut String, files: &[ArchiveFile], d: &Diagnostic) {
         Some(h) => push_str(s, h),
         None => s.push_str("null"),
     }
-    let chain = rib_lexer::archive::chain(files, &d.span);
+    let chain = rib_input::archive::chain(files, &d.span);
     if !chain.is_empty() {
         s.push_str(",\"included_from\":[");
         for (i, from) in chain.iter().enumerate() {
@@ -377,7 +378,7 @@ enum Backing {
     Plain(File),
     Gzip {
         path: PathBuf,
-        stream: Option<rib_lexer::Source>,
+        stream: Option<rib_input::Source>,
         /// Inflated bytes consumed so far.
         pos: u64,
         /// The last bytes before `pos`.
@@ -444,7 +445,7 @@ impl Reread {
                             return Err(io::Error::other("gzip excerpts given up"));
                         }
                     }
-                    *stream = Some(rib_lexer::Source::open(path)?);
+                    *stream = Some(rib_input::Source::open(path)?);
                     *pos = 0;
                     kept.clear();
                 }

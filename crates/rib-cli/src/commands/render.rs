@@ -6,7 +6,8 @@ use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
 use ri_validate::{position, Severity};
-use rib_lexer::{Expander, Parser};
+use rib_input::Expander;
+use rib_lexer::Parser;
 use std::io::IsTerminal;
 use std::io::Write;
 use std::path::PathBuf;
@@ -84,7 +85,7 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
         b
     } else {
         let mut b = Vec::new();
-        let opened = rib_lexer::Source::open(std::path::Path::new(&args.file))
+        let opened = rib_input::Source::open(std::path::Path::new(&args.file))
             .and_then(|mut s| std::io::Read::read_to_end(&mut s, &mut b));
         if let Err(e) = opened {
             let _ = writeln!(err, "rib: {}: {e}", args.file);

@@ -2,7 +2,7 @@
 #![cfg(unix)]
 
 use rib_ast::{Request, Span};
-use rib_lexer::procedural::Programs;
+use rib_input::procedural::Programs;
 use std::path::PathBuf;
 
 /// Writes an executable sh script into `dir` and returns its path.
@@ -14,7 +14,7 @@ fn script(dir: &tempfile::TempDir, name: &str, body: &str) -> PathBuf {
     path
 }
 
-fn names(items: &[rib_lexer::Item]) -> Vec<String> {
+fn names(items: &[rib_ast::Item]) -> Vec<String> {
     items
         .iter()
         .map(|i| match i {
@@ -39,7 +39,7 @@ fn one_program_answers_every_expansion_each_ended_by_0377() {
     let first = programs.expand(&cmd, "2", 120.5, Span::default()).unwrap();
     let second = programs.expand(&cmd, "3", 7.0, Span::default()).unwrap();
     assert_eq!(names(&first), ["Sphere", "ArchiveRecord"]);
-    let radius = |items: &[rib_lexer::Item]| match &items[0] {
+    let radius = |items: &[rib_ast::Item]| match &items[0] {
         Ok(r) => match &r.value {
             Request::Sphere(s) => s.radius,
             other => panic!("{other:?}"),
@@ -47,7 +47,7 @@ fn one_program_answers_every_expansion_each_ended_by_0377() {
         Err(e) => panic!("{e}"),
     };
     assert_eq!((radius(&first), radius(&second)), (2.0, 3.0));
-    let comment = |items: &[rib_lexer::Item]| match &items[1] {
+    let comment = |items: &[rib_ast::Item]| match &items[1] {
         Ok(r) => match &r.value {
             Request::ArchiveRecord(a) => a.text.to_string_lossy().into_owned(),
             other => panic!("{other:?}"),
@@ -72,7 +72,7 @@ fn an_answer_without_its_end_marker_is_kept_with_a_warning_and_the_program_is_re
         "{n:?}"
     );
     match &items[1] {
-        Err(e) => assert_eq!(e.severity, rib_lexer::Severity::Warning),
+        Err(e) => assert_eq!(e.severity, rib_ast::Severity::Warning),
         other => panic!("{other:?}"),
     }
     // The next expansion starts it again.

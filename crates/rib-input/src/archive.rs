@@ -11,10 +11,10 @@
 //! scoped to the archive that made them. ReadArchive inside an ArchiveBegin block is recorded, not run, and a
 //! ReadArchive of an inline archive's name (ArchiveBegin "name") is not looked for on disk.
 
-use crate::parser::Parser;
 use crate::source::Source;
 use rib_ast::{ErrorKind, Item, ParseError, Severity};
 use rib_ast::{Request, Span, Spanned};
+use rib_lexer::Parser;
 use std::collections::HashSet;
 use std::io::Read;
 use std::path::{Path, PathBuf};

@@ -9,9 +9,9 @@
 //! definitions made in one answer do not carry into the next. Nothing here decides whether programs may run:
 //! the caller does (`rib render --allow-procedurals`); `rib lint` never calls this.
 
-use crate::parser::Parser;
 use rib_ast::Span;
 use rib_ast::{ErrorKind, Item, ParseError, Severity};
+use rib_lexer::Parser;
 use std::collections::HashMap;
 use std::io::{self, BufReader, Write};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};

@@ -2,7 +2,9 @@
 //! inline archives, recorded archive blocks, gzip and binary archives.
 
 use rib_ast::Request;
-use rib_lexer::{ErrorKind, Expander, Item, Parser};
+use rib_ast::{ErrorKind, Item};
+use rib_input::Expander;
+use rib_lexer::Parser;
 use std::fs;
 use std::io::Write;
 use std::path::Path;
