@@ -68,7 +68,7 @@ pub struct Settings {
     /// Render only the frame with this number (FrameBegin's, or the ordinal of a world block without one).
     pub frame: Option<i32>,
     pub run: RunSettings,
-    /// The items come through `rib_input::Expander`, which follows ReadArchive in place (the validator is
+    /// The items come through `rib_input::Stream`, which follows ReadArchive in place (the validator is
     /// told so); without it a ReadArchive is one warning and its archive is not read.
     pub follow_archives: bool,
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
@@ -124,10 +124,7 @@ const MAX_EXPANSION_DEPTH: usize = 16;
 impl Renderer {
     pub fn new(settings: Settings) -> Renderer {
         Renderer {
-            validator: Validator::new(Options {
-                follow_archives: settings.follow_archives,
-                ..Options::default()
-            }),
+            validator: Validator::new(Options::default()),
             state: state::State::new(
                 settings.overrides.clone(),
                 settings.frame,
@@ -294,9 +291,13 @@ impl Renderer {
                 let extra = self.settings.archive_dirs.clone();
                 let name = found.display().to_string();
                 self.nested(span, out, move |me, out| {
-                    let items =
-                        rib_input::Expander::new(rib_lexer::Parser::new(source), &name, dir, extra);
-                    for it in items {
+                    let options = rib_input::Options {
+                        archives: true,
+                        archive_path: extra,
+                        ..rib_input::Options::default()
+                    };
+                    let mut items = rib_input::Stream::new(source, &name, dir, options);
+                    while let Some(it) = items.next(&mut rib_ast::NeverExpand) {
                         me.item(&it, out);
                     }
                 });

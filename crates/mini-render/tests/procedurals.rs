@@ -19,13 +19,17 @@ fn render(src: &str, settings: Settings) -> (Frame, Vec<String>) {
         ..settings
     });
     let mut events = Vec::new();
-    let items = rib_input::Expander::new(
-        rib_lexer::Parser::from_bytes(src.as_bytes()),
+    let options = rib_input::Options {
+        archives: true,
+        ..rib_input::Options::default()
+    };
+    let mut items = rib_input::Stream::new(
+        std::io::Cursor::new(src.as_bytes().to_vec()),
         "<test>",
         std::env::temp_dir(),
-        Vec::new(),
+        options,
     );
-    for item in items {
+    while let Some(item) = items.next(&mut rib_ast::NeverExpand) {
         r.item(&item, &mut events);
     }
     r.finish(&mut events);

@@ -28,24 +28,36 @@ fn parse(b: Bencher) {
     });
 }
 
-/// The parse with every request through the validator, as `rib lint` runs it (diagnostics collected).
+/// `rib lint`'s answer to procedurals: read every DelayedReadArchive, expand nothing else.
+struct DelayedOnly;
+
+impl rib_ast::ExpandProcedural for DelayedOnly {
+    fn detail(&mut self, p: &rib_ast::Procedural, _: rib_ast::Span) -> Option<f64> {
+        (p.subdivfunc.as_bytes() == b"DelayedReadArchive").then_some(f64::INFINITY)
+    }
+}
+
+/// The parse with every request through the validator, as `rib lint` runs it (through the input layer with
+/// archives, inline archives and procedurals on; diagnostics collected).
 #[divan::bench(sample_count = 10)]
 fn lint(b: Bencher) {
     let data = input();
     b.counter(BytesCount::of_slice(data)).bench(|| {
-        let mut v = Validator::new(Options {
-            follow_archives: true,
-            ..Options::default()
-        });
+        let mut v = Validator::new(Options::default());
         let mut out = Vec::new();
-        let parser = rib_input::Expander::new(
-            Parser::from_bytes(divan::black_box(data)),
+        let options = rib_input::Options {
+            archives: true,
+            inline_archives: true,
+            procedurals: true,
+            ..rib_input::Options::default()
+        };
+        let mut stream = rib_input::Stream::new(
+            divan::black_box(data),
             "big.rib",
             std::path::PathBuf::from("."),
-            Vec::new(),
+            options,
         );
-        let mut parser = parser;
-        while parser.next_with(|item| v.item(item, &mut out)) {}
+        while stream.next_with(&mut DelayedOnly, |item| v.item(item, &mut out)) {}
         v.finish(&mut out);
         assert!(
             out.is_empty(),

@@ -368,6 +368,22 @@ codes! {
         wrong: "WorldBegin\nReadArchive \"no-such-archive.rib\"\nWorldEnd\n",
         right: "ArchiveBegin \"part\"\nSphere 1 -1 1 360\nArchiveEnd\nWorldBegin\nReadArchive \"part\"\nWorldEnd\n",
     }
+    PROCEDURAL_NOT_EXPANDED = "W0005" "procedural-not-expanded" Warning {
+        title: "Procedural not expanded",
+        explanation: "`rib lint` expands Procedural \"DelayedReadArchive\" as `rib render` does where its bound is \
+            on screen (RISpec 3.2 §5.7): it reads the file where the request stands, searched as ReadArchive's \
+            (the including file's folder, the top file's folder, the `Option \"searchpath\" \"archive\"` \
+            entries, `--archive-path`), and checks its requests in the state of the including file. This \
+            procedural could not be expanded: its file is not found or unreadable, it has no file name, or \
+            procedurals and inline archives nest more than 16 deep. Where the input layer is asked to expand \
+            the others (`rib render`), a RunProgram that may not run (without `--allow-procedurals`) or fails, \
+            a DynamicLoad (a DSO needs a renderer's C interface) and a procedural of an unknown name are this \
+            warning too; `rib lint` never runs a program and leaves those as they are. The rest of the file is \
+            checked as if the procedural could have made any light or object handle, resource or coordinate \
+            system.",
+        wrong: "WorldBegin\nProcedural \"DelayedReadArchive\" [\"no-such-archive.rib\"] [-1 1 -1 1 -1 1]\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\nWorldEnd\n",
+    }
 }
 
 /// Finds a code by its number (`"E0003"`).

@@ -2,9 +2,10 @@
 //! It is a miette report; the source text is the caller's to attach (`rib lint` reads only the lines around
 //! each span).
 
-use crate::codes::{Code, Severity, ARCHIVE_NOT_READ, PARSE_ERROR, PARSE_WARNING};
-use rib_ast::Span;
-use rib_lexer::ParseError;
+use crate::codes::{
+    Code, Severity, ARCHIVE_NOT_READ, PARSE_ERROR, PARSE_WARNING, PROCEDURAL_NOT_EXPANDED,
+};
+use rib_ast::{ErrorKind, ParseError, Span};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -51,8 +52,10 @@ impl Diagnostic {
 
     /// A parser diagnostic under its code: E0001 for errors, W0001 for dialect warnings.
     pub fn from_parse(e: &ParseError) -> Self {
-        let code = if e.kind == rib_lexer::ErrorKind::ArchiveNotRead {
+        let code = if e.kind == ErrorKind::ArchiveNotRead {
             &ARCHIVE_NOT_READ
+        } else if e.kind == ErrorKind::ProceduralNotExpanded {
+            &PROCEDURAL_NOT_EXPANDED
         } else if e.is_error() {
             &PARSE_ERROR
         } else {

@@ -1,7 +1,9 @@
 //! A streaming validator of typed RIB requests: it tracks the graphics state its rules need (the block stack,
 //! live light and object handles, the open motion block, the token dictionary, attributes resources and named
 //! coordinate systems) and emits diagnostics with
-//! stable codes (see [`codes::CODES`]), passing the requests on unchanged.
+//! stable codes (see [`codes::CODES`]), passing the requests on unchanged. It reads items (`rib_ast::Item`)
+//! from whatever source the caller wires in (the parser, or the input layer `rib_input::Stream` with its
+//! archives and procedurals expanded) and depends on neither.
 //!
 //! ```
 //! use ri_validate::{Options, Validator};
@@ -30,23 +32,3 @@ mod validator;
 pub use codes::{Code, Severity, CODES};
 pub use diagnostic::{position, Diagnostic};
 pub use validator::{Options, Validator};
-
-/// Lints a whole buffer (tests, small inputs): every diagnostic in stream order. With
-/// `options.follow_archives`, ReadArchive names are looked for from the current folder.
-pub fn lint_bytes(bytes: &[u8], options: Options) -> Vec<Diagnostic> {
-    let mut v = Validator::new(options);
-    let mut out = Vec::new();
-    let parser = rib_lexer::Parser::from_bytes(bytes);
-    if options.follow_archives {
-        let dir = std::env::current_dir().unwrap_or_default();
-        for item in rib_input::Expander::new(parser, "<bytes>", dir, Vec::new()) {
-            v.item(&item, &mut out);
-        }
-    } else {
-        for item in parser {
-            v.item(&item, &mut out);
-        }
-    }
-    v.finish(&mut out);
-    out
-}

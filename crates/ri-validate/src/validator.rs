@@ -27,10 +27,6 @@ pub struct Options {
     /// that decides (not a comment, not an unscoped request, not one legal both inside and outside a world)
     /// is legal only inside a world (see `Validator::decide`).
     pub fragment: bool,
-    /// The input layer follows ReadArchive (`rib_lexer::Expander`): an archive's requests reach the validator
-    /// after its ReadArchive, so a ReadArchive is opaque (it may have made any handle or name) only when it
-    /// names an inline archive or the input layer reports it could not be read (`ErrorKind::ArchiveNotRead`).
-    pub follow_archives: bool,
 }
 
 /// One open block.
@@ -129,9 +125,6 @@ pub struct Validator {
     /// The table entry of the previous item when it was a request (a parse error right after a request with
     /// the same entry is about stray tokens after it, not a request that failed).
     previous: Option<RequestId>,
-    follow_archives: bool,
-    /// Names of inline archives (ArchiveBegin): a ReadArchive of one is not followed by the input layer.
-    inline_archives: std::collections::HashSet<Box<[u8]>>,
     /// The declarations of the current request's parameters (a buffer kept between requests).
     decls: Vec<Option<rib_ast::Declaration>>,
 }
@@ -155,8 +148,6 @@ impl Validator {
             basis_seen: false,
             overlap_closed: Vec::new(),
             previous: None,
-            follow_archives: options.follow_archives,
-            inline_archives: Default::default(),
             decls: Vec::new(),
         };
         if options.fragment {
@@ -165,7 +156,13 @@ impl Validator {
         v
     }
 
-    /// A ReadArchive whose requests are not seen here: its file may have made any handle or name.
+    /// An archive or procedural whose requests are not seen here: it may have made any handle or name.
+    ///
+    /// The validator trusts the items: the input layer (`rib_input::Stream`) hands on what a ReadArchive, an
+    /// inline archive's replay or an expanded Procedural made as requests, just after it, and says so with a
+    /// warning item (`ErrorKind::ArchiveNotRead`, `ErrorKind::ProceduralNotExpanded`) where it could not. Only
+    /// that warning makes names opaque; a ReadArchive with nothing behind it (a source that does not follow
+    /// archives) made nothing.
     fn archive_opaque(&mut self) {
         self.opaque = Some(self.opaque.map_or(self.level, |l| l.min(self.level)));
         self.names_opaque = true;
@@ -233,8 +230,11 @@ impl Validator {
     /// closes its block, so that one bad `FrameBegin 1.0` does not make its FrameEnd an error too.
     pub fn parse_error(&mut self, e: &ParseError, out: &mut Vec<Diagnostic>) {
         out.push(Diagnostic::from_parse(e));
-        if e.kind == ErrorKind::ArchiveNotRead {
-            // Its requests are unknown: as with an archive not followed at all.
+        if matches!(
+            e.kind,
+            ErrorKind::ArchiveNotRead | ErrorKind::ProceduralNotExpanded
+        ) {
+            // Its requests are unknown: anything may have been made.
             self.archive_opaque();
             self.previous = None;
             return;
@@ -512,15 +512,6 @@ impl Validator {
             Request::ObjectBegin(o) => self.objects.define(&o.handle, self.level, r.span),
             Request::Illuminate(i) => self.use_handle(true, &i.light, r.span, out),
             Request::ObjectInstance(o) => self.use_handle(false, &o.handle, r.span, out),
-            Request::ArchiveBegin(a) => {
-                self.inline_archives.insert(Box::from(a.name.as_bytes()));
-            }
-            Request::ReadArchive(a)
-                if !self.follow_archives
-                    || self.inline_archives.contains(a.filename.as_bytes()) =>
-            {
-                self.archive_opaque();
-            }
             // The seed's Resources (RIB-FACTS §3.4 Resource rows, §4.5): attributes resources.
             Request::Resource(res) => {
                 let (state, check) = (self.archives == 0, !self.names_opaque);

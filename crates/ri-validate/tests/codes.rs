@@ -1,15 +1,13 @@
 //! The code table is the single source of the docs page and of its examples: every wrong example gives its
 //! code, every right example lints clean, and docs/lint-codes.md is what `codes::markdown()` writes.
 
-use ri_validate::{codes, lint_bytes, Options, CODES};
+mod common;
+use common::lint_bytes;
+use ri_validate::{codes, Options, CODES};
 use std::path::Path;
 
 fn summary(src: &str) -> Vec<String> {
-    let options = Options {
-        follow_archives: true,
-        ..Options::default()
-    };
-    lint_bytes(src.as_bytes(), options)
+    lint_bytes(src.as_bytes(), Options::default())
         .iter()
         .map(|d| format!("{} {}", d.code.code, d.message))
         .collect()

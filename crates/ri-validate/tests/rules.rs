@@ -1,7 +1,9 @@
 //! Behaviour of the rules beyond the code table's examples: recovery, fragments, handle lifetimes, the whole
 //! block stack. Each case is a tiny RIB stream and the codes it must give, in order.
 
-use ri_validate::{lint_bytes, Options, Validator};
+mod common;
+use common::lint_bytes;
+use ri_validate::{Options, Validator};
 
 fn codes(src: &str) -> Vec<&'static str> {
     lint_bytes(src.as_bytes(), Options::default())
@@ -38,13 +40,7 @@ fn a_file_that_starts_inside_a_world_is_a_fragment() {
         &[],
     );
     // Forced fragment mode: an option is then inside the (implied) world.
-    let d = lint_bytes(
-        b"Format 64 48 1\n",
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
-    );
+    let d = lint_bytes(b"Format 64 48 1\n", Options { fragment: true });
     assert_eq!(d.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0005"]);
 }
 
@@ -146,10 +142,10 @@ fn handles() {
          FrameBegin 2\nWorldBegin\nIlluminate 7 0\nWorldEnd\nFrameEnd\n",
         &[],
     );
-    // A ReadArchive may have made any handle.
+    // A ReadArchive that could not be read (W0004) may have made any handle.
     check(
         "WorldBegin\nReadArchive \"lights.rib\"\nIlluminate 3 1\nWorldEnd\n",
-        &[],
+        &["W0004"],
     );
     assert_eq!(codes("WorldBegin\nObjectInstance 2\nWorldEnd\n"), ["E0012"]);
 }
@@ -356,10 +352,7 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     // Other counts are still checked.
     let got = lint_bytes(
         b"Sphere 1 -1 1 360 \"Cs\" [1 0 0]\n",
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
+        Options { fragment: true },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -368,10 +361,7 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     // A Basis in the fragment makes the steps known (Bezier: 5 vertices do not fit).
     let got = lint_bytes(
         format!("Basis \"bezier\" 3 \"bezier\" 3\n{curve}\n").as_bytes(),
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
+        Options { fragment: true },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -381,10 +371,7 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     let got = lint_bytes(
         format!("AttributeBegin\nBasis \"bezier\" 3 \"bezier\" 3\nAttributeEnd\n{curve}\n")
             .as_bytes(),
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
+        Options { fragment: true },
     );
     assert!(got.is_empty(), "{got:#?}");
 }
@@ -493,10 +480,10 @@ fn resource_operations_and_subsets() {
 
 #[test]
 fn resources_from_elsewhere_are_not_reported() {
-    // After a ReadArchive, and in a fragment, the save may be in another file.
+    // After a ReadArchive that could not be read (W0004), and in a fragment, the save may be in another file.
     check(
         &format!("WorldBegin\nReadArchive \"lib.rib\"\nResource \"a\" {RESTORE}\nWorldEnd\n"),
-        &[],
+        &["W0004"],
     );
     let got = lint_bytes(
         format!("Sphere 1 -1 1 360\nResource \"a\" {RESTORE}\n").as_bytes(),
@@ -511,10 +498,7 @@ fn resources_from_elsewhere_are_not_reported() {
     // The operation is checked everywhere.
     let got = lint_bytes(
         b"Resource \"a\" \"attributes\"\n",
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
+        Options { fragment: true },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -578,15 +562,9 @@ fn coordinate_systems() {
 fn coordinate_systems_from_elsewhere_are_not_reported() {
     check(
         "WorldBegin\nReadArchive \"lib.rib\"\nCoordSysTransform \"lamp\"\nWorldEnd\n",
-        &[],
+        &["W0004"],
     );
-    let got = lint_bytes(
-        b"CoordSysTransform \"lamp\"\n",
-        Options {
-            fragment: true,
-            ..Options::default()
-        },
-    );
+    let got = lint_bytes(b"CoordSysTransform \"lamp\"\n", Options { fragment: true });
     assert!(got.is_empty(), "{got:#?}");
     // A fragment decided by its geometry.
     check("Sphere 1 -1 1 360\nCoordSysTransform \"lamp\"\n", &[]);
@@ -648,4 +626,77 @@ fn qualified_declarations_apply_to_their_request_and_table() {
         "Declare \"depth\" \"string\"\nDeclare \"Hider:hidden:depth\" \"integer\"\nHider \"hidden\" \"depth\" 2\n",
         &[],
     );
+}
+
+#[test]
+fn the_validator_trusts_the_items_about_archives_and_procedurals() {
+    // Straight from the parser (no input layer), a ReadArchive made nothing: nothing follows it.
+    let plain = |src: &str| {
+        let mut v = Validator::new(Options::default());
+        let mut out = Vec::new();
+        for item in rib_lexer::parse_bytes(src.as_bytes()) {
+            v.item(&item, &mut out);
+        }
+        v.finish(&mut out);
+        out.iter().map(|d| d.code.code).collect::<Vec<_>>()
+    };
+    assert_eq!(
+        plain("WorldBegin\nReadArchive \"lights.rib\"\nIlluminate 3 1\nWorldEnd\n"),
+        ["E0011"]
+    );
+    // A procedural the input layer could not expand (W0005) may have made anything.
+    check(
+        "WorldBegin\nProcedural \"DelayedReadArchive\" [\"lights.rib\"] [-1 1 -1 1 -1 1]\nIlluminate 3 1\n\
+         CoordSysTransform \"lamp\"\nWorldEnd\n",
+        &["W0005"],
+    );
+    // One the consumer left alone (lint never runs programs) made nothing.
+    check(
+        "WorldBegin\nProcedural \"RunProgram\" [\"lights\" \"\"] [-1 1 -1 1 -1 1]\nIlluminate 3 1\nWorldEnd\n",
+        &["E0011"],
+    );
+    // An inline archive's replay arrives as requests: the light it makes is known after it, and its
+    // requests are checked where they are read (the definition only as a recorded block).
+    check(
+        "ArchiveBegin \"lights\"\nLightSource \"pointlight\" 3\nArchiveEnd\nWorldBegin\nReadArchive \"lights\"\n\
+         Illuminate 3 1\nWorldEnd\n",
+        &[],
+    );
+    check(
+        "ArchiveBegin \"ball\"\nSphere 1 -1 1 360\nArchiveEnd\nFormat 64 48 1\nReadArchive \"ball\"\n",
+        &["E0004"],
+    );
+}
+
+#[test]
+fn archives_found_are_checked_in_place() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(
+        d.path().join("lights.rib"),
+        "LightSource \"pointlight\" 3\n",
+    )
+    .unwrap();
+    std::fs::write(d.path().join("ball.rib"), "Sphere 1 -1 1 360\n").unwrap();
+    let top = d.path().join("top.rib");
+    std::fs::write(
+        &top,
+        "WorldBegin\nReadArchive \"lights.rib\"\nIlluminate 3 1\nIlluminate 4 1\nWorldEnd\n\
+         Procedural \"DelayedReadArchive\" [\"ball.rib\"] [-1 1 -1 1 -1 1]\n",
+    )
+    .unwrap();
+    let input = rib_input::Options {
+        archives: true,
+        inline_archives: true,
+        procedurals: true,
+        ..rib_input::Options::default()
+    };
+    let mut s = rib_input::Stream::open(top.to_str().unwrap(), input).unwrap();
+    let mut v = Validator::new(Options::default());
+    let mut out = Vec::new();
+    while s.next_with(&mut common::DelayedOnly, |i| v.item(i, &mut out)) {}
+    v.finish(&mut out);
+    // Light 3 is made by the archive; light 4 by nothing. The procedural's sphere, read after WorldEnd, is
+    // outside any world (and the Procedural itself, being geometry, too).
+    let got: Vec<(&str, u32)> = out.iter().map(|d| (d.code.code, d.span.file)).collect();
+    assert_eq!(got, [("E0011", 0), ("E0004", 0), ("E0004", 2)], "{out:#?}");
 }

@@ -419,13 +419,17 @@ pub fn render_setting(
     let started = std::time::Instant::now();
     let mut r = Renderer::new(settings);
     let mut events = Vec::new();
-    let parser = rib_input::Expander::new(
-        rib_lexer::Parser::from_bytes(bytes),
+    let input = rib_input::Options {
+        archives: true,
+        ..rib_input::Options::default()
+    };
+    let mut parser = rib_input::Stream::new(
+        std::io::Cursor::new(bytes.to_vec()),
         "<sweep>",
         dir.to_path_buf(),
-        Vec::new(),
+        input,
     );
-    for item in parser {
+    while let Some(item) = parser.next(&mut rib_ast::NeverExpand) {
         r.item(&item, &mut events);
         if events.iter().any(|e| matches!(e, Event::Frame(_))) {
             break;

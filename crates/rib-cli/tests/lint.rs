@@ -303,3 +303,53 @@ fn gzip_input_gets_the_same_source_excerpts_as_plain_input() {
     assert!(plain_err.contains(" │ "), "{plain_err}");
     assert_eq!(plain_err, packed_err);
 }
+
+#[test]
+fn an_inline_archive_is_checked_where_it_is_read_and_no_diagnostic_is_shown_twice() {
+    let d = tempfile::tempdir().unwrap();
+    let top = d.path().join("top.rib");
+    std::fs::write(
+        &top,
+        b"ArchiveBegin \"part\"\nRotate 90 0 0 0\nSphere 1 -1 1 360\nArchiveEnd\nFormat 64 48 1\nWorldBegin\n\
+          ReadArchive \"part\"\nReadArchive \"part\"\nWorldEnd\nReadArchive \"part\"\n",
+    )
+    .unwrap();
+    let top = top.to_str().unwrap();
+    let out = rib(&["lint", "--format", "json", top], b"");
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = v.as_array().unwrap();
+    let got: Vec<(&str, &str, u64)> = a
+        .iter()
+        .map(|d| {
+            (
+                d["code"].as_str().unwrap(),
+                d["file"].as_str().unwrap(),
+                d["line"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    // The zero axis is found in the definition and again in each of the three replays: shown once. The
+    // sphere is outside the world only in the last replay, read at line 10: shown there, with the chain.
+    let inline = format!("inline archive \"part\" in {top}");
+    assert_eq!(
+        got,
+        [("E0020", top, 2), ("E0004", inline.as_str(), 3)],
+        "{v:#}"
+    );
+    let from = &a[1]["included_from"][0];
+    assert_eq!(
+        (from["file"].as_str(), from["line"].as_u64()),
+        (Some(top), Some(10))
+    );
+    // Human output: the sphere's line of top.rib under the message, and where the archive was read.
+    let out = rib(&["lint", top], b"");
+    let err = text(&out.stderr);
+    assert!(err.contains("Sphere 1 -1 1 360"), "{err}");
+    assert!(
+        err.contains(&format!("note: in the archive read at {top}:10:1")),
+        "{err}"
+    );
+    assert_eq!(err.matches("E0020").count(), 1, "{err}");
+    assert!(err.contains("2 errors, 0 warnings in 1 file"), "{err}");
+}

@@ -1,12 +1,17 @@
-//! The input layer: where a stream's bytes come from and everything a stream names that brings more of them.
-//! `source.rs` sniffs gzip; `archive.rs` follows ReadArchive; `procedural.rs` runs Procedural "RunProgram".
+//! The input layer: where a stream's items come from, with every expansion its requests ask for done in one
+//! place ([`Stream`]): gzip sniffing (`source.rs`), ReadArchive of files and of inline archives, Procedural
+//! "DelayedReadArchive" (when the consumer asks for it), "RunProgram" (only where allowed, `procedural.rs`)
+//! and "DynamicLoad" (a warning). `archive.rs` holds the file table and the archive search.
 //!
-//! Architecture invariant: the consumers (the validator, the renderer, the writers) see only items; every
-//! expansion is decided here, and a program a file names runs only when the caller allows it.
+//! Architecture invariant: the consumers (the validator, the renderer, the writers) see only items and answer
+//! only [`rib_ast::ExpandProcedural`]; every expansion is done here, and a program a file names runs only when
+//! the caller allows it.
 
 pub mod archive;
 pub mod procedural;
 pub mod source;
+pub mod stream;
 
-pub use archive::{ArchiveFile, Expander};
+pub use archive::ArchiveFile;
 pub use source::Source;
+pub use stream::{Options, Stream};

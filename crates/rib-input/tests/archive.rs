@@ -1,10 +1,8 @@
-//! Following ReadArchive (`Expander`): search order, spans that name their file, the include chain, cycles,
+//! Following ReadArchive (`Stream` with `archives`): search order, spans that name their file, the include chain, cycles,
 //! inline archives, recorded archive blocks, gzip and binary archives.
 
-use rib_ast::Request;
-use rib_ast::{ErrorKind, Item};
-use rib_input::Expander;
-use rib_lexer::Parser;
+use rib_ast::{ErrorKind, Item, NeverExpand, Request};
+use rib_input::{Options, Stream};
 use std::fs;
 use std::io::Write;
 use std::path::Path;
@@ -20,9 +18,14 @@ fn expand(top: &Path, extra: Vec<std::path::PathBuf>) -> Vec<String> {
     let bytes = fs::read(top).unwrap();
     let name = top.display().to_string();
     let dir = top.parent().unwrap().to_path_buf();
-    let mut x = Expander::new(Parser::new(&bytes[..]), &name, dir, extra);
+    let options = Options {
+        archives: true,
+        archive_path: extra,
+        ..Options::default()
+    };
+    let mut x = Stream::new(std::io::Cursor::new(bytes), &name, dir, options);
     let mut items: Vec<Item> = Vec::new();
-    for item in x.by_ref() {
+    while let Some(item) = x.next(&mut NeverExpand) {
         items.push(item);
     }
     let files = x.files();
@@ -125,9 +128,17 @@ fn the_chain_leads_back_to_the_top_file() {
     write(d.path(), "a.rib", b"ReadArchive \"b.rib\"\n");
     write(d.path(), "b.rib", b"Sphere 1 -1 1 360\n");
     let bytes = fs::read(d.path().join("top.rib")).unwrap();
-    let mut x = Expander::new(Parser::new(&bytes[..]), "top.rib", d.path().into(), vec![]);
-    let sphere = x
-        .by_ref()
+    let options = Options {
+        archives: true,
+        ..Options::default()
+    };
+    let mut x = Stream::new(
+        std::io::Cursor::new(bytes),
+        "top.rib",
+        d.path().into(),
+        options,
+    );
+    let sphere = std::iter::from_fn(|| x.next(&mut NeverExpand))
         .find_map(|i| i.ok().filter(|r| matches!(r.value, Request::Sphere(_))))
         .unwrap();
     let chain = x.include_chain(&sphere.span);

@@ -79,7 +79,12 @@ fn the_seeds_mode_example_writes_a_file_that_lints_clean() {
     ri.end().unwrap();
     let bytes = std::fs::read(&path).unwrap();
     assert_eq!(String::from_utf8_lossy(&bytes), MODE_EXAMPLE);
-    let diags = ri_validate::lint_bytes(&bytes, ri_validate::Options::default());
+    let mut v = ri_validate::Validator::new(ri_validate::Options::default());
+    let mut diags = Vec::new();
+    for item in rib_lexer::parse_bytes(&bytes) {
+        v.item(&item, &mut diags);
+    }
+    v.finish(&mut diags);
     assert!(diags.is_empty(), "{diags:?}");
 }
 

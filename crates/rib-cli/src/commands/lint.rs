@@ -6,10 +6,9 @@ use crate::input::Input;
 use crate::json::push_str;
 use crate::ExitStatus;
 use ri_validate::{Diagnostic, Options, Severity, Validator};
-use rib_ast::Span;
-use rib_input::{ArchiveFile, Expander};
-use rib_lexer::Parser;
-use std::collections::HashMap;
+use rib_ast::{ExpandProcedural, Procedural, Span};
+use rib_input::{ArchiveFile, Stream};
+use std::collections::{HashMap, HashSet};
 use std::fmt::{self, Write as _};
 use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom, Write};
@@ -54,8 +53,9 @@ impl Default for LintOptions {
 }
 
 /// `rib lint`: exit status 0 with no errors, 1 with errors, 2 when an input could not be opened or output
-/// could not be written. ReadArchive is followed (rib_input::Expander); lint never runs anything the input
-/// names (RunProgram and DynamicLoad are data).
+/// could not be written. The input layer (rib_input::Stream) follows ReadArchive, replays inline archives and
+/// reads every Procedural "DelayedReadArchive" (what `rib render` draws where the bound is on screen); lint
+/// never runs anything the input names (RunProgram and DynamicLoad are data).
 pub fn run(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
     opts: &LintOptions,
@@ -83,7 +83,6 @@ pub fn run(
         let mut sources = Sources::default();
         let mut v = Validator::new(Options {
             fragment: opts.fragment,
-            follow_archives: true,
         });
         let dir = match inp.name.as_str() {
             "<stdin>" => PathBuf::from("."),
@@ -92,19 +91,26 @@ pub fn run(
                 .map(Path::to_path_buf)
                 .unwrap_or_default(),
         };
-        let mut parser = Expander::new(
-            Parser::new(inp.reader),
-            &inp.name,
-            dir,
-            opts.archive_path.clone(),
-        );
+        let input = rib_input::Options {
+            archives: true,
+            inline_archives: true,
+            procedurals: true,
+            allow_programs: false,
+            archive_path: opts.archive_path.clone(),
+        };
+        let mut parser = Stream::new(inp.reader, &inp.name, dir, input);
+        let mut repeats = Repeats::default();
         let mut done = false;
         while !done {
-            if !parser.next_with(|item| v.item(item, &mut buf)) {
+            if !parser.next_with(&mut DelayedOnly, |item| v.item(item, &mut buf)) {
                 v.finish(&mut buf);
                 done = true;
             }
+            let recording = parser.recording_inline();
             for mut d in buf.drain(..) {
+                if !repeats.first(parser.files(), recording, &d) {
+                    continue;
+                }
                 let counted = counts.add(&d, opts.deny_warnings);
                 // `--deny warnings`: a denied warning is reported as the error it now is (as rustc's -D).
                 if counted {
@@ -156,6 +162,39 @@ pub fn run(
         status = status.max(ExitStatus::Errors);
     }
     status
+}
+
+/// `rib lint`'s answer to procedurals: read every DelayedReadArchive (whatever its bound), expand nothing else.
+struct DelayedOnly;
+
+impl ExpandProcedural for DelayedOnly {
+    fn detail(&mut self, p: &Procedural, _: Span) -> Option<f64> {
+        (p.subdivfunc.as_bytes() == b"DelayedReadArchive").then_some(f64::INFINITY)
+    }
+}
+
+/// The diagnostics of inline archives shown so far. An inline archive's requests are checked where it is
+/// defined (as a recorded block: their contents and nesting) and again at each ReadArchive that replays them
+/// (rib_input::Stream hands a replay on with its definition's spans, in a file of its own whose `source` is
+/// the definition's file): the same rule with the same message at the same place of the same text is shown
+/// (and counted) the first time only. Folding here, where the file table is, keeps the validator free of any
+/// knowledge of replays; only diagnostics inside a definition or a replay are remembered, so a file without
+/// inline archives costs nothing.
+#[derive(Default)]
+struct Repeats(HashSet<(&'static str, Span, String)>);
+
+impl Repeats {
+    /// Whether `d` is new; `recording`: the request it is about is inside an inline archive's definition.
+    fn first(&mut self, files: &[ArchiveFile], recording: bool, d: &Diagnostic) -> bool {
+        let replayed = files
+            .get(d.span.file as usize)
+            .is_some_and(|f| f.source != d.span.file);
+        if !recording && !replayed {
+            return true;
+        }
+        let at = rib_input::archive::origin(files, &d.span);
+        self.0.insert((d.code.code, at, d.message.clone()))
+    }
 }
 
 fn plural(n: usize) -> &'static str {
@@ -360,6 +399,8 @@ struct Sources {
 
 impl Sources {
     fn get(&mut self, files: &[ArchiveFile], file: u32) -> Option<&mut Reread> {
+        // An inline archive's replay shows the lines of the file its definition is in.
+        let file = files.get(file as usize).map_or(file, |f| f.source);
         self.open
             .entry(file)
             .or_insert_with(|| Reread::open(&files.get(file as usize)?.name))

@@ -6,8 +6,7 @@ use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
 use ri_validate::{position, Severity};
-use rib_input::Expander;
-use rib_lexer::Parser;
+use rib_input::Stream;
 use std::io::IsTerminal;
 use std::io::Write;
 use std::path::PathBuf;
@@ -242,7 +241,8 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     };
     let main_name = inp.name.clone();
     let mut r = Renderer::new(settings);
-    // ReadArchive is followed in place by the input layer (beside the including file first).
+    // ReadArchive is followed in place by the input layer (beside the including file first); the renderer
+    // still replays inline archives and expands procedurals itself.
     let dir = match inp.name.as_str() {
         "<stdin>" => PathBuf::from("."),
         n => std::path::Path::new(n)
@@ -250,14 +250,18 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             .map(|p| p.to_path_buf())
             .unwrap_or_default(),
     };
-    let mut parser = Expander::new(Parser::new(inp.reader), &inp.name, dir, Vec::new());
+    let input = rib_input::Options {
+        archives: true,
+        ..rib_input::Options::default()
+    };
+    let mut parser = Stream::new(inp.reader, &inp.name, dir, input);
     let mut events = Vec::new();
     let mut status = ExitStatus::Clean;
     let mut rendered = 0usize;
     let mut since = Instant::now();
     let mut done = false;
     while !done {
-        if !parser.next_with(|item| r.item(item, &mut events)) {
+        if !parser.next_with(&mut rib_ast::NeverExpand, |item| r.item(item, &mut events)) {
             r.finish(&mut events);
             done = true;
         }
