@@ -68,7 +68,7 @@ pub struct Settings {
     /// Render only the frame with this number (FrameBegin's, or the ordinal of a world block without one).
     pub frame: Option<i32>,
     pub run: RunSettings,
-    /// The items come through `rib_lexer::Expander`, which follows ReadArchive in place (the validator is
+    /// The items come through `rib_input::Stream`, which follows ReadArchive in place (the validator is
     /// told so); without it a ReadArchive is one warning and its archive is not read.
     pub follow_archives: bool,
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
@@ -109,7 +109,7 @@ pub struct Renderer {
     diags: Vec<Diagnostic>,
     errors: bool,
     /// RunProgram's programs, started once per command.
-    programs: rib_lexer::procedural::Programs,
+    programs: rib_input::procedural::Programs,
     /// Nesting of procedural expansions and inline-archive replays (capped at MAX_EXPANSION_DEPTH).
     depth: usize,
     /// Inline archives (ArchiveBegin "name" … ArchiveEnd): their items, replayed by ReadArchive "name".
@@ -124,10 +124,7 @@ const MAX_EXPANSION_DEPTH: usize = 16;
 impl Renderer {
     pub fn new(settings: Settings) -> Renderer {
         Renderer {
-            validator: Validator::new(Options {
-                follow_archives: settings.follow_archives,
-                ..Options::default()
-            }),
+            validator: Validator::new(Options::default()),
             state: state::State::new(
                 settings.overrides.clone(),
                 settings.frame,
@@ -136,7 +133,7 @@ impl Renderer {
             settings,
             diags: Vec::new(),
             errors: false,
-            programs: rib_lexer::procedural::Programs::new(),
+            programs: rib_input::procedural::Programs::new(),
             depth: 0,
             inline: std::collections::HashMap::new(),
             recording: None,
@@ -266,7 +263,7 @@ impl Renderer {
                     .map(|d| d.as_path())
                     .collect();
                 dirs.push(std::path::Path::new("."));
-                let found = rib_lexer::archive::candidates(std::path::Path::new(&file), &dirs)
+                let found = rib_input::archive::candidates(std::path::Path::new(&file), &dirs)
                     .into_iter()
                     .find(|p| p.is_file());
                 let Some(found) = found else {
@@ -278,7 +275,7 @@ impl Renderer {
                     self.flush_warnings(out);
                     return;
                 };
-                let source = match rib_lexer::Source::open(&found) {
+                let source = match rib_input::Source::open(&found) {
                     Ok(s) => s,
                     Err(e) => {
                         self.state.warn(
@@ -294,9 +291,13 @@ impl Renderer {
                 let extra = self.settings.archive_dirs.clone();
                 let name = found.display().to_string();
                 self.nested(span, out, move |me, out| {
-                    let items =
-                        rib_lexer::Expander::new(rib_lexer::Parser::new(source), &name, dir, extra);
-                    for it in items {
+                    let options = rib_input::Options {
+                        archives: true,
+                        archive_path: extra,
+                        ..rib_input::Options::default()
+                    };
+                    let mut items = rib_input::Stream::new(source, &name, dir, options);
+                    while let Some(it) = items.next(&mut rib_ast::NeverExpand) {
                         me.item(&it, out);
                     }
                 });

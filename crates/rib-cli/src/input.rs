@@ -1,8 +1,9 @@
-//! Opening inputs: files or standard input (`-`), gzip inflated by its magic bytes (rib_lexer::Source).
+//! Opening inputs: files or standard input (`-`), gzip inflated by its magic bytes (rib_input::Source).
 
-use rib_lexer::Source;
+use rib_input::Source;
+use rib_input::{Options, Stream};
 use std::io::{self, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A named input.
 pub struct Input {
@@ -37,4 +38,21 @@ pub fn open(path: &str) -> io::Result<Input> {
         name,
         reader: Box::new(source.map_err(with_path)?),
     })
+}
+
+/// The folder relative names in a stream named `name` are looked for in first: the file's own, or the
+/// current folder for standard input.
+pub fn folder(name: &str) -> PathBuf {
+    match name {
+        "<stdin>" => PathBuf::from("."),
+        name => Path::new(name)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default(),
+    }
+}
+
+/// The input layer's stream over `reader`, an input named `name`, expanding what `options` ask for.
+pub fn stream(reader: impl Read + 'static, name: &str, options: Options) -> Stream {
+    Stream::new(reader, name, folder(name), options)
 }

@@ -12,8 +12,9 @@
 use crate::report::Reporter;
 use ri_validate::{Diagnostic, Severity};
 use rib_ast::{ExpandProcedural, Item, Procedural, Span};
-use rib_lexer::ArchiveFile;
+use rib_input::{ArchiveFile, Stream};
 use std::cell::RefCell;
+use std::collections::HashSet;
 use std::io::{self, Write};
 
 /// What a sink hands back besides its work, printed right after the item that caused it: diagnostics first,
@@ -74,18 +75,6 @@ pub trait Sink {
     }
 }
 
-/// Where a stream comes from: the input layer.
-pub trait Items {
-    /// The next item lent to `f`; false at the end. `expand` is asked about procedurals.
-    fn next_with(&mut self, expand: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool;
-    /// The next item, moved out.
-    fn next_item(&mut self, expand: &mut dyn ExpandProcedural) -> Option<Item>;
-    /// The files read so far (index 0 the top stream), which spans name.
-    fn files(&self) -> &[ArchiveFile];
-    /// Bytes of the top stream read so far (inflated, for gzip).
-    fn offset(&self) -> u64;
-}
-
 /// What the printed diagnostics added up to, and when to stop.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Tally {
@@ -132,6 +121,8 @@ pub enum Ended {
 pub struct Reporting<'a> {
     pub reporter: Reporter,
     pub tally: Tally,
+    /// The diagnostics of inline archives shown so far.
+    pub repeats: Repeats,
     /// JSON and SARIF diagnostics (standard output).
     pub out: &'a mut dyn Write,
     /// Human reports (standard error).
@@ -140,9 +131,14 @@ pub struct Reporting<'a> {
 
 impl Reporting<'_> {
     /// Prints what the sinks said about one item; false when reading should stop (`--max-errors`).
-    fn flush(&mut self, files: &[ArchiveFile], said: &mut Out) -> io::Result<bool> {
+    fn flush(&mut self, items: &Stream, said: &mut Out) -> io::Result<bool> {
+        let files = items.files();
+        let recording = items.recording_inline();
         let mut go_on = true;
         for mut d in said.diagnostics.drain(..) {
+            if !self.repeats.first(files, recording, &d) {
+                continue;
+            }
             let counted = self.tally.add(&mut d);
             self.reporter.diagnostic(files, &d, self.out, self.err)?;
             if counted && self.tally.full() {
@@ -166,6 +162,30 @@ impl Reporting<'_> {
     }
 }
 
+/// The diagnostics of inline archives shown so far. An inline archive's requests are checked where it is
+/// defined (as a recorded block: their contents and nesting) and again at each ReadArchive that replays them
+/// (rib_input::Stream hands a replay on with its definition's spans, in a file of its own whose `source` is
+/// the definition's file): the same rule with the same message at the same place of the same text is shown
+/// (and counted) the first time only. Folding here, where the file table is, keeps the validator free of any
+/// knowledge of replays; only diagnostics inside a definition or a replay are remembered, so a stream
+/// without inline archives costs nothing.
+#[derive(Default)]
+pub struct Repeats(HashSet<(&'static str, Span, String)>);
+
+impl Repeats {
+    /// Whether `d` is new; `recording`: the request it is about is inside an inline archive's definition.
+    fn first(&mut self, files: &[ArchiveFile], recording: bool, d: &Diagnostic) -> bool {
+        let replayed = files
+            .get(d.span.file as usize)
+            .is_some_and(|f| f.source != d.span.file);
+        if !recording && !replayed {
+            return true;
+        }
+        let at = rib_input::archive::origin(files, &d.span);
+        self.0.insert((d.code.code, at, d.message.clone()))
+    }
+}
+
 /// The sinks' say on procedurals, asked between items.
 struct Ask<'s, 'a>(&'s RefCell<&'s mut [&'a mut dyn Sink]>);
 
@@ -177,7 +197,7 @@ impl ExpandProcedural for Ask<'_, '_> {
 }
 
 /// Runs `items` through `sinks` in order, printing every diagnostic as it comes.
-pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Reporting) -> Ended {
+pub fn run(items: &mut Stream, sinks: &mut [&mut dyn Sink], report: &mut Reporting) -> Ended {
     let pipeline_reports = !sinks.iter().any(|s| s.reports_parse_errors());
     let keeps = sinks.last().is_some_and(|s| s.keeps_items());
     let mut said = Out::default();
@@ -185,7 +205,7 @@ pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Repo
     let mut failed: Option<io::Error> = None;
     loop {
         let more = if keeps {
-            match items.next_item(&mut Ask(&sinks)) {
+            match items.next(&mut Ask(&sinks)) {
                 Some(item) => {
                     if pipeline_reports {
                         parse_report(&item, &mut said);
@@ -204,7 +224,7 @@ pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Repo
                 None => false,
             }
         } else {
-            items.next_with(&mut Ask(&sinks), &mut |item| {
+            items.next_with(&mut Ask(&sinks), |item| {
                 if pipeline_reports {
                     parse_report(item, &mut said);
                 }
@@ -223,7 +243,7 @@ pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Repo
         if let Some(e) = failed.take() {
             return ended(e);
         }
-        match report.flush(items.files(), &mut said) {
+        match report.flush(items, &mut said) {
             Ok(true) => {}
             Ok(false) => return Ended::MaxErrors,
             Err(e) => return ended(e),
@@ -234,7 +254,7 @@ pub fn run(items: &mut dyn Items, sinks: &mut [&mut dyn Sink], report: &mut Repo
             return ended(e);
         }
     }
-    match report.flush(items.files(), &mut said) {
+    match report.flush(items, &mut said) {
         Ok(true) => Ended::Done,
         Ok(false) => Ended::MaxErrors,
         Err(e) => ended(e),
@@ -256,65 +276,10 @@ fn parse_report(item: &Item, said: &mut Out) {
     }
 }
 
-/// The top file's own items (json, stats, fmt without following archives) as a stream.
-pub struct Plain<R: io::Read> {
-    parser: rib_lexer::Parser<R>,
-    files: Vec<ArchiveFile>,
-}
-
-impl<R: io::Read> Plain<R> {
-    pub fn new(reader: R, name: &str) -> Self {
-        Plain {
-            parser: rib_lexer::Parser::new(reader),
-            files: vec![ArchiveFile {
-                name: name.to_string(),
-                dir: Default::default(),
-                from: None,
-            }],
-        }
-    }
-}
-
-impl<R: io::Read> Items for Plain<R> {
-    fn next_with(&mut self, _: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool {
-        match self.parser.next() {
-            Some(item) => {
-                f(&item);
-                true
-            }
-            None => false,
-        }
-    }
-    fn next_item(&mut self, _: &mut dyn ExpandProcedural) -> Option<Item> {
-        self.parser.next()
-    }
-    fn files(&self) -> &[ArchiveFile] {
-        &self.files
-    }
-    fn offset(&self) -> u64 {
-        self.parser.offset()
-    }
-}
-
-impl<R: io::Read> Items for rib_lexer::Expander<R> {
-    fn next_with(&mut self, _: &mut dyn ExpandProcedural, f: &mut dyn FnMut(&Item)) -> bool {
-        rib_lexer::Expander::next_with(self, f)
-    }
-    fn next_item(&mut self, _: &mut dyn ExpandProcedural) -> Option<Item> {
-        self.next()
-    }
-    fn files(&self) -> &[ArchiveFile] {
-        rib_lexer::Expander::files(self)
-    }
-    fn offset(&self) -> u64 {
-        0
-    }
-}
-
 /// Runs one input through `sinks` with human reports on `err` (the commands whose output is not
 /// diagnostics: json, stats, fmt, frames): the exit status its diagnostics and writes give.
 pub fn run_human(
-    items: &mut dyn Items,
+    items: &mut Stream,
     sinks: &mut [&mut dyn Sink],
     err: &mut dyn Write,
 ) -> crate::ExitStatus {
@@ -324,6 +289,7 @@ pub fn run_human(
             crate::report::color_on_stderr(),
         ),
         tally: Tally::default(),
+        repeats: Repeats::default(),
         out: &mut io::sink(),
         err: &mut *err,
     };
@@ -333,10 +299,11 @@ pub fn run_human(
 }
 
 /// Runs `items` through `sinks` printing nothing (a second pass over an input already reported).
-pub fn run_quiet(items: &mut dyn Items, sinks: &mut [&mut dyn Sink]) -> Ended {
+pub fn run_quiet(items: &mut Stream, sinks: &mut [&mut dyn Sink]) -> Ended {
     let mut report = Reporting {
         reporter: Reporter::new(crate::report::Format::Human, false),
         tally: Tally::default(),
+        repeats: Repeats::default(),
         out: &mut io::sink(),
         err: &mut io::sink(),
     };

@@ -1,7 +1,7 @@
 //! `rib fmt`: formatted ASCII (or binary, or gzip) RIB, streamed, to standard output, a file, or in place.
 
 use crate::input::{self, Input};
-use crate::pipeline::{self, Out, Plain, Sink};
+use crate::pipeline::{self, Out, Sink};
 use crate::ExitStatus;
 use rib_ast::{Item, Request, Span, Spanned};
 use rib_writer::blank::{blank_lines, BlankLines};
@@ -188,7 +188,7 @@ fn format_threaded(
         };
     }
     let (reader, blanks) = blank_lines(input.reader);
-    let mut items = Plain::new(reader, &input.name);
+    let mut items = input::stream(reader, &input.name, Default::default());
     let mut sink = Formatter::new(ParallelWriter::new(out, format), Some(blanks), frames);
     let status = pipeline::run_human(&mut items, &mut [&mut sink], err);
     if let Err((span, e)) = sink.target.finish() {
@@ -207,11 +207,11 @@ pub fn format_input<W: Write>(
     // Blank lines matter only to ASCII output.
     if w.encoding() == Encoding::Ascii {
         let (reader, blanks) = blank_lines(input.reader);
-        let mut items = Plain::new(reader, &input.name);
+        let mut items = input::stream(reader, &input.name, Default::default());
         let mut sink = Formatter::new(w, Some(blanks), frames);
         pipeline::run_human(&mut items, &mut [&mut sink], err)
     } else {
-        let mut items = Plain::new(input.reader, &input.name);
+        let mut items = input::stream(input.reader, &input.name, Default::default());
         let mut sink = Formatter::new(w, None, frames);
         pipeline::run_human(&mut items, &mut [&mut sink], err)
     }
@@ -461,7 +461,7 @@ fn format_both<A: Write, B: Write>(
     err: &mut dyn Write,
 ) -> ExitStatus {
     let (reader, blanks) = blank_lines(input.reader);
-    let mut items = Plain::new(reader, &input.name);
+    let mut items = input::stream(reader, &input.name, Default::default());
     let mut sink = Formatter::new(w, Some(blanks), frames);
     pipeline::run_human(&mut items, &mut [&mut sink], err)
 }

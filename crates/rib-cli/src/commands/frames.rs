@@ -2,7 +2,7 @@
 
 use crate::atomic::AtomicFile;
 use crate::input;
-use crate::pipeline::{self, Out, Plain, Sink};
+use crate::pipeline::{self, Out, Sink};
 use crate::ExitStatus;
 use rib_ast::Item;
 use rib_writer::frames::{FrameTracker, Place};
@@ -39,12 +39,12 @@ pub struct Frame {
 
 /// Reads a stream and lists its frame blocks; parse diagnostics are reported to `err`. Returns the frames
 /// and whether there were errors.
-pub fn scan(reader: impl Read, name: &str, err: &mut dyn Write) -> (Vec<Frame>, bool) {
+pub fn scan(reader: impl Read + 'static, name: &str, err: &mut dyn Write) -> (Vec<Frame>, bool) {
     let mut scan = Scan {
         tracker: FrameTracker::new(),
         frames: Vec::new(),
     };
-    let mut items = Plain::new(reader, name);
+    let mut items = input::stream(reader, name, Default::default());
     let status = pipeline::run_human(&mut items, &mut [&mut scan], err);
     (scan.frames, status != ExitStatus::Clean)
 }
@@ -203,7 +203,7 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
             Some(t) => {
                 let mut t = t.try_clone()?;
                 t.rewind()?;
-                let src = rib_lexer::Source::new(t)?;
+                let src = rib_input::Source::new(t)?;
                 Ok(("<stdin>".into(), Box::new(src)))
             }
             None => input::open(path).map(|i| (i.name, i.reader)),
@@ -262,7 +262,7 @@ fn split(path: &str, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Ex
             files,
         };
         // The first pass refused a stream with errors: this one reports nothing again.
-        let mut items = Plain::new(reader, &name);
+        let mut items = input::stream(reader, &name, Default::default());
         if let pipeline::Ended::Failed(e) = pipeline::run_quiet(&mut items, &mut [&mut sink]) {
             let _ = writeln!(err, "rib frames: {name}: {e}");
             return ExitStatus::Trouble;

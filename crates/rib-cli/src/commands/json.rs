@@ -1,6 +1,6 @@
-use crate::input::Input;
+use crate::input::{self, Input};
 use crate::json::push_request;
-use crate::pipeline::{self, Out, Plain, Sink};
+use crate::pipeline::{self, Out, Sink};
 use crate::ExitStatus;
 use rib_ast::Item;
 use std::io::{self, Write};
@@ -29,7 +29,7 @@ pub fn run_inputs(
         let Some(inp) = super::opened(inp, err, &mut status) else {
             continue;
         };
-        let mut items = Plain::new(inp.reader, &inp.name);
+        let mut items = input::stream(inp.reader, &inp.name, Default::default());
         let mut sink = Ndjson {
             out: &mut *out,
             line: String::new(),

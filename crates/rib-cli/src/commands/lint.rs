@@ -8,7 +8,7 @@ use crate::report::Reporter;
 use crate::sinks::Lint;
 use crate::ExitStatus;
 use ri_validate::{Options, Validator};
-use rib_lexer::{Expander, Parser};
+use rib_input::Stream;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
@@ -91,8 +91,9 @@ impl Default for LintOptions {
 }
 
 /// `rib lint`: exit status 0 with no errors, 1 with errors, 2 when an input could not be opened or output
-/// could not be written. ReadArchive is followed (rib_lexer::Expander); lint never runs anything the input
-/// names (RunProgram and DynamicLoad are data).
+/// could not be written. The input layer (rib_input::Stream) follows ReadArchive, replays inline archives and
+/// reads every Procedural "DelayedReadArchive" (what `rib render` draws where the bound is on screen); lint
+/// never runs anything the input names (RunProgram and DynamicLoad are data).
 pub fn run_inputs(
     inputs: impl IntoIterator<Item = io::Result<Input>>,
     opts: &LintOptions,
@@ -107,6 +108,7 @@ pub fn run_inputs(
             max_errors: opts.max_errors,
             ..Tally::default()
         },
+        repeats: Default::default(),
         out,
         err,
     };
@@ -122,7 +124,6 @@ pub fn run_inputs(
         report.reporter.next_input();
         let mut lint = Lint(Validator::new(Options {
             fragment: opts.fragment,
-            follow_archives: true,
         }));
         let dir = match inp.name.as_str() {
             "<stdin>" => PathBuf::from("."),
@@ -131,12 +132,16 @@ pub fn run_inputs(
                 .map(Path::to_path_buf)
                 .unwrap_or_default(),
         };
-        let mut items = Expander::new(
-            Parser::new(inp.reader),
-            &inp.name,
-            dir,
-            opts.archive_path.clone(),
-        );
+        // What `rib render` draws: archives followed, inline archives replayed, every DelayedReadArchive
+        // read (the Lint sink says so, whatever the bound); nothing is run.
+        let input = rib_input::Options {
+            archives: true,
+            inline_archives: true,
+            procedurals: true,
+            allow_programs: false,
+            archive_path: opts.archive_path.clone(),
+        };
+        let mut items = Stream::new(inp.reader, &inp.name, dir, input);
         match pipeline::run(&mut items, &mut [&mut lint], &mut report) {
             Ended::Done => {}
             Ended::MaxErrors => {

@@ -8,7 +8,7 @@ use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
 use rib_ast::Item;
-use rib_lexer::{Expander, Parser};
+use rib_input::Stream;
 use std::io::IsTerminal;
 use std::io::Write;
 use std::path::PathBuf;
@@ -86,7 +86,7 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
         b
     } else {
         let mut b = Vec::new();
-        let opened = rib_lexer::Source::open(std::path::Path::new(&args.file))
+        let opened = rib_input::Source::open(std::path::Path::new(&args.file))
             .and_then(|mut s| std::io::Read::read_to_end(&mut s, &mut b));
         if let Err(e) = opened {
             let _ = writeln!(err, "rib: {}: {e}", args.file);
@@ -238,7 +238,12 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             .map(|p| p.to_path_buf())
             .unwrap_or_default(),
     };
-    let mut items = Expander::new(Parser::new(inp.reader), &inp.name, dir, Vec::new());
+    // The renderer still replays inline archives and expands procedurals itself.
+    let input = rib_input::Options {
+        archives: true,
+        ..rib_input::Options::default()
+    };
+    let mut items = Stream::new(inp.reader, &inp.name, dir, input);
     let mut sink = Render {
         renderer: Renderer::new(settings),
         args,
@@ -253,6 +258,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             crate::report::color_on_stderr(),
         ),
         tally: Tally::default(),
+        repeats: Default::default(),
         out: &mut std::io::sink(),
         err: &mut *err,
     };

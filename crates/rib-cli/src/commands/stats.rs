@@ -1,6 +1,6 @@
-use crate::input::Input;
+use crate::input::{self, Input};
 use crate::json::push_str;
-use crate::pipeline::{self, Items, Out, Plain, Sink};
+use crate::pipeline::{self, Out, Sink};
 use crate::ExitStatus;
 use rib_ast::{ArgRef, Item, Request, RequestId, REQUESTS};
 use std::collections::BTreeMap;
@@ -136,7 +136,7 @@ pub fn run_inputs(
             continue;
         };
         let mut st = Stats::new();
-        let mut items = Plain::new(inp.reader, &inp.name);
+        let mut items = input::stream(inp.reader, &inp.name, Default::default());
         let ran = pipeline::run_human(&mut items, &mut [&mut st], err);
         status = status.max(ran);
         st.bytes = items.offset();

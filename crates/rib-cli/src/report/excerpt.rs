@@ -3,7 +3,7 @@
 
 use ri_validate::Diagnostic;
 use rib_ast::Span;
-use rib_lexer::ArchiveFile;
+use rib_input::ArchiveFile;
 use std::collections::HashMap;
 use std::fmt;
 use std::fs::File;
@@ -18,6 +18,8 @@ pub(crate) struct Sources {
 
 impl Sources {
     pub(crate) fn get(&mut self, files: &[ArchiveFile], file: u32) -> Option<&mut Reread> {
+        // An inline archive's replay shows the lines of the file its definition is in.
+        let file = files.get(file as usize).map_or(file, |f| f.source);
         self.open
             .entry(file)
             .or_insert_with(|| Reread::open(&files.get(file as usize)?.name))
@@ -36,7 +38,7 @@ enum Backing {
     Plain(File),
     Gzip {
         path: PathBuf,
-        stream: Option<rib_lexer::Source>,
+        stream: Option<rib_input::Source>,
         /// Inflated bytes consumed so far.
         pos: u64,
         /// The last bytes before `pos`.
@@ -103,7 +105,7 @@ impl Reread {
                             return Err(io::Error::other("gzip excerpts given up"));
                         }
                     }
-                    *stream = Some(rib_lexer::Source::open(path)?);
+                    *stream = Some(rib_input::Source::open(path)?);
                     *pos = 0;
                     kept.clear();
                 }

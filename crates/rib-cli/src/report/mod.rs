@@ -9,7 +9,7 @@ use crate::json::push_str;
 use excerpt::{Report, Sources};
 use ri_validate::{Diagnostic, Severity};
 use rib_ast::Span;
-use rib_lexer::ArchiveFile;
+use rib_input::ArchiveFile;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
@@ -180,7 +180,7 @@ fn location(files: &[ArchiveFile], span: &Span) -> String {
 
 /// The include chain of a span in an archive: one note a ReadArchive, innermost first.
 fn push_chain(s: &mut String, files: &[ArchiveFile], span: &Span) {
-    for from in rib_lexer::archive::chain(files, span) {
+    for from in rib_input::archive::chain(files, span) {
         let _ = writeln!(
             s,
             "  note: in the archive read at {}",
@@ -240,7 +240,7 @@ fn push_json(s: &mut String, files: &[ArchiveFile], d: &Diagnostic) {
         Some(h) => push_str(s, h),
         None => s.push_str("null"),
     }
-    let chain = rib_lexer::archive::chain(files, &d.span);
+    let chain = rib_input::archive::chain(files, &d.span);
     if !chain.is_empty() {
         s.push_str(",\"included_from\":[");
         for (i, from) in chain.iter().enumerate() {
