@@ -35,10 +35,12 @@ pub struct ParseError {
     pub kind: ErrorKind,
 }
 
-/// What a [`ParseError`] is about.
+/// What a [`ParseError`] is about: one kind per way a stream can fail to read (or read only in a dialect),
+/// with the facts a consumer may want without reading the message. ri-validate gives each kind its code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ErrorKind {
-    /// The bytes do not read as RIB (or read only in a dialect: a warning).
+    /// Any diagnostic with no kind of its own (an internal error of the parser, a source's note that has no
+    /// better kind).
     Syntax,
     /// A ReadArchive the input layer was asked to follow could not be read (not found, unreadable, or an
     /// include cycle): a warning just after the ReadArchive request, spanning it.
@@ -47,6 +49,85 @@ pub enum ErrorKind {
     /// an unknown procedural, a DelayedReadArchive file not found, expansions nested too deep): a warning just
     /// after the Procedural request, spanning it.
     ProceduralNotExpanded,
+
+    // The lexer's facts (the RIB syntax of RISpec 3.2 Appendix C).
+    /// A string with no closing quote before the end of the input.
+    UnterminatedString,
+    /// A word that starts like a number but is none (`.`, `-`, `1e`, `01a3`).
+    InvalidNumber,
+    /// An integer outside 32 bits, or a real beyond the 32-bit float range (`real`).
+    NumberOverflow { real: bool },
+    /// A control byte outside any token.
+    UnexpectedByte(u8),
+    /// A binary token cut off by the end of the input (the binary encoding of RISpec 3.2 Appendix C); `rispec`
+    /// is the RISpec error name it is reported under ("protocolbotch").
+    TruncatedBinary { rispec: &'static str },
+    /// Any other malformed binary token: a reserved code, a reference to an undefined request or string, a
+    /// definition without its string, a token over the size limit; `rispec` is the RISpec error name
+    /// ("badtoken", "badripcode", "badstringtoken", "stringtoobig", "arraytoobig", "limitcheck",
+    /// "protocolbotch").
+    BadBinary { rispec: &'static str },
+
+    // The parser's.
+    /// A token where a request name belongs (at the start of the stream).
+    ExpectedRequest { found: Found },
+    /// A request with too few values for its positional arguments, or too many in one pair of brackets, or an
+    /// array argument of the wrong length; `argument` is the first argument missing or miscounted.
+    ArgumentCount { argument: &'static str },
+    /// A positional argument of the wrong type: `expected` is the argument's type, `found` what stood there.
+    ArgumentType {
+        argument: &'static str,
+        expected: crate::ArgType,
+        found: Found,
+    },
+    /// A `[` whose array is not closed before the next request or the end of the input.
+    UnclosedArray,
+    /// A `[` (or a binary float array) inside an array: arrays do not nest.
+    NestedArray,
+    /// A `]` that closes no array.
+    StrayBracket,
+    /// An array of both strings and numbers.
+    MixedArray,
+    /// A parameter name with no value after it.
+    ParameterWithoutValue,
+    /// A value where a parameter name (a string) belongs in a parameter list; the request before it is kept.
+    ExpectedParameterName { found: Found },
+    /// Tokens after a request that is complete and takes no parameter list; the request is kept.
+    ExtraTokens { found: Found },
+    /// The input could not be read to its end (the reader's error).
+    ReadError(std::io::ErrorKind),
+
+    // Warnings: read as one implementation's dialect reads it, or the stream ends early.
+    /// Brackets around numeric arguments where RISpec allows none, or around part of a group (RiCPP reads
+    /// them).
+    ExtraBrackets,
+    /// Numbers (or one string) without brackets where RISpec wants an array (RiCPP reads them as one).
+    MissingBrackets,
+    /// A 0377 byte (RunProgram's end marker) ended the stream before its end; what follows is not read.
+    EndMarker,
+}
+
+/// What a parser diagnostic found where something else belongs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Found {
+    Integer,
+    Real,
+    String,
+    /// Several numbers without brackets.
+    Numbers,
+    /// A bracketed array (or a binary float array) of integers, of reals, of strings, or an empty one.
+    IntegerArray,
+    RealArray,
+    StringArray,
+    EmptyArray,
+    OpenBracket,
+    CloseBracket,
+    /// A request name: the next request.
+    Request,
+    /// The end of the input, or the 0377 byte that ends it.
+    EndOfInput,
+    /// A comment.
+    Comment,
 }
 
 impl ParseError {

@@ -14,7 +14,7 @@ pub mod table;
 pub mod value;
 
 pub use decl::{Class, DeclError, Declaration, Type};
-pub use item::{ErrorKind, ExpandProcedural, Item, NeverExpand, ParseError, Severity};
+pub use item::{ErrorKind, ExpandProcedural, Found, Item, NeverExpand, ParseError, Severity};
 pub use modes::{BlockKind, BlockRole, Modes};
 pub use requests::*;
 pub use span::{Span, Spanned};

@@ -13,5 +13,5 @@ pub mod source;
 pub use archive::{ArchiveFile, Expander};
 pub use parser::{parse_bytes, Parser};
 // The stream vocabulary lives in rib-ast; re-exported for the parser's users.
-pub use rib_ast::{ErrorKind, Item, ParseError, Severity};
+pub use rib_ast::{ErrorKind, Found, Item, ParseError, Severity};
 pub use source::Source;

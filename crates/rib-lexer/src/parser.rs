@@ -4,10 +4,11 @@
 
 use crate::lexer::{LexError, Lexer, Numbers, Step, Token, TokenKind};
 use rib_ast::{
-    lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, ErrorKind, Handle, Item,
-    Param, ParamList, ParseError, RString, Request, RequestId, RequestSpec, Severity, Span,
-    Spanned, UnknownRequest, Value,
+    lookup, ArchiveRecord, Arg, ArgSpec, ArgType, BasisValue, Declaration, ErrorKind, Found,
+    Handle, Item, Param, ParamList, ParseError, RString, Request, RequestId, RequestSpec, Severity,
+    Span, Spanned, UnknownRequest, Value,
 };
+use rib_binary::BinError;
 use std::collections::VecDeque;
 use std::io::{self, Read};
 
@@ -20,6 +21,7 @@ type Tok = Token;
 struct Failure {
     span: Span,
     message: String,
+    kind: ErrorKind,
 }
 
 enum ArrayVal {
@@ -37,6 +39,14 @@ impl ArrayVal {
             ArrayVal::Ints(v) => Some(v.into_iter().map(|i| i as f32).collect()),
             ArrayVal::Floats(v) => Some(v),
             ArrayVal::Strs(_) => None,
+        }
+    }
+    fn found(&self) -> Found {
+        match self {
+            ArrayVal::Empty => Found::EmptyArray,
+            ArrayVal::Ints(_) => Found::IntegerArray,
+            ArrayVal::Floats(_) => Found::RealArray,
+            ArrayVal::Strs(_) => Found::StringArray,
         }
     }
     fn describe(&self) -> &'static str {
@@ -217,7 +227,7 @@ impl<R: Read> Parser<R> {
                             message: format!("read error: {e}"),
                             request: None,
                             severity: Severity::Error,
-                            kind: ErrorKind::Syntax,
+                            kind: ErrorKind::ReadError(e.kind()),
                         }));
                     }
                     return;
@@ -323,7 +333,7 @@ impl<R: Read> Parser<R> {
                     .into(),
                 request: None,
                 severity: Severity::Warning,
- kind: ErrorKind::Syntax,
+                kind: ErrorKind::EndMarker,
             }));
         }
         None
@@ -348,20 +358,23 @@ impl<R: Read> Parser<R> {
                 return Some(Ok(self.record()));
             }
             TokenKind::Name | TokenKind::Request(_) | TokenKind::EncodedName => {}
-            k => {
-                let message = match k {
-                    TokenKind::Error(e) => self.lex_message(e),
-                    _ => format!("expected a request name, found {}", self.describe()),
-                };
-                let span = self.span();
+            _ => {
+                let what = format!("expected a request name, found {}", self.describe());
+                let f = self.fail(
+                    None,
+                    what,
+                    ErrorKind::ExpectedRequest {
+                        found: self.found(),
+                    },
+                );
                 self.bump();
                 self.skip_to_name();
                 return Some(Err(ParseError {
-                    span,
-                    message,
+                    span: f.span,
+                    message: f.message,
                     request: None,
                     severity: Severity::Error,
-                    kind: ErrorKind::Syntax,
+                    kind: f.kind,
                 }));
             }
         }
@@ -414,7 +427,7 @@ impl<R: Read> Parser<R> {
                         message: f.message,
                         request: id,
                         severity: Severity::Error,
-                        kind: ErrorKind::Syntax,
+                        kind: f.kind,
                     }));
                 }
                 item
@@ -427,7 +440,7 @@ impl<R: Read> Parser<R> {
                     message: f.message,
                     request: id,
                     severity: Severity::Error,
-                    kind: ErrorKind::Syntax,
+                    kind: f.kind,
                 })
             }
         };
@@ -442,7 +455,7 @@ impl<R: Read> Parser<R> {
                 message: w.message,
                 request: id,
                 severity: Severity::Warning,
-                kind: ErrorKind::Syntax,
+                kind: w.kind,
             };
             self.pending.push_front(Err(w));
         }
@@ -535,20 +548,88 @@ impl<R: Read> Parser<R> {
         }
     }
 
-    /// A failure at the current token. A malformed token reports itself instead of `what`.
-    fn fail(&self, spec: Option<&RequestSpec>, what: String) -> Failure {
-        let span = self.span();
-        if let TokenKind::Error(e) = self.cur.kind {
-            let m = self.lex_message(e);
-            let message = match spec {
-                Some(s) => format!("{m} in {}", s.name),
-                None => m,
-            };
-            return Failure { span, message };
+    /// The kind of a malformed token's diagnostic.
+    fn lex_kind(&self, e: LexError) -> ErrorKind {
+        match e {
+            LexError::InvalidNumber => ErrorKind::InvalidNumber,
+            LexError::IntOverflow => ErrorKind::NumberOverflow { real: false },
+            LexError::RealOverflow => ErrorKind::NumberOverflow { real: true },
+            LexError::UnterminatedString => ErrorKind::UnterminatedString,
+            LexError::UnexpectedByte(b) => ErrorKind::UnexpectedByte(b),
+            LexError::Binary => match &self.lex.bin_error {
+                Some(
+                    e @ (BinError::NoInput
+                    | BinError::Truncated { .. }
+                    | BinError::StringPastEnd { .. }
+                    | BinError::FloatArrayPastEnd { .. }),
+                ) => ErrorKind::TruncatedBinary {
+                    rispec: e.rispec_name(),
+                },
+                Some(e) => ErrorKind::BadBinary {
+                    rispec: e.rispec_name(),
+                },
+                None => ErrorKind::BadBinary { rispec: "badtoken" },
+            },
         }
-        Failure {
-            span,
-            message: what,
+    }
+
+    /// The current token as a diagnostic's kind names it.
+    fn found(&self) -> Found {
+        match self.cur.kind {
+            TokenKind::Int(_) => Found::Integer,
+            TokenKind::Float(_) => Found::Real,
+            TokenKind::Str => Found::String,
+            TokenKind::LBracket => Found::OpenBracket,
+            TokenKind::RBracket => Found::CloseBracket,
+            TokenKind::FloatArray => Found::RealArray,
+            TokenKind::Name | TokenKind::Request(_) | TokenKind::EncodedName => Found::Request,
+            TokenKind::EndOfStream | TokenKind::Eof => Found::EndOfInput,
+            // A malformed token reports its own kind (see `fail`): what it maps to here is never seen.
+            TokenKind::Comment | TokenKind::Structure | TokenKind::Error(_) => Found::Comment,
+        }
+    }
+
+    /// A failure at the current token, of `kind`. A malformed token reports itself instead (its message and
+    /// kind), and a `]` that closes nothing is a stray bracket whatever was expected there.
+    fn fail(&self, spec: Option<&RequestSpec>, what: String, kind: ErrorKind) -> Failure {
+        let span = self.span();
+        match self.cur.kind {
+            TokenKind::Error(e) => {
+                let m = self.lex_message(e);
+                let message = match spec {
+                    Some(s) => format!("{m} in {}", s.name),
+                    None => m,
+                };
+                Failure {
+                    span,
+                    message,
+                    kind: self.lex_kind(e),
+                }
+            }
+            TokenKind::RBracket => Failure {
+                span,
+                message: what,
+                kind: ErrorKind::StrayBracket,
+            },
+            _ => Failure {
+                span,
+                message: what,
+                kind,
+            },
+        }
+    }
+
+    /// What is wrong when argument `a` is not at the current token: it is missing (the request ends here), or
+    /// the token has the wrong type.
+    fn missing_or_type(&self, a: &ArgSpec) -> ErrorKind {
+        if self.cur.kind.ends_request() {
+            ErrorKind::ArgumentCount { argument: a.name }
+        } else {
+            ErrorKind::ArgumentType {
+                argument: a.name,
+                expected: a.ty,
+                found: self.found(),
+            }
         }
     }
 
@@ -560,7 +641,7 @@ impl<R: Read> Parser<R> {
             a.name,
             self.describe()
         );
-        self.fail(Some(spec), what)
+        self.fail(Some(spec), what, self.missing_or_type(a))
     }
 
     /// Whether the next token can start an argument of type `ty` (for optional tails).
@@ -625,6 +706,7 @@ impl<R: Read> Parser<R> {
         Request::from_vec(spec.id, &mut self.args, params).ok_or_else(|| Failure {
             span: Span::default(),
             message: format!("internal: {} arguments", spec.name),
+            kind: ErrorKind::Syntax,
         })
     }
 
@@ -674,6 +756,11 @@ impl<R: Read> Parser<R> {
                             a.name,
                             v.describe()
                         ),
+                        kind: ErrorKind::ArgumentType {
+                            argument: a.name,
+                            expected: a.ty,
+                            found: v.found(),
+                        },
                     }),
                 };
             }
@@ -685,6 +772,7 @@ impl<R: Read> Parser<R> {
                          of one, as RiCPP does",
                         spec.name, a.name
                     ),
+                    kind: ErrorKind::MissingBrackets,
                 });
                 Arg::Strs(vec![self.take_string()])
             }
@@ -705,6 +793,11 @@ impl<R: Read> Parser<R> {
                     return Err(Failure {
                         span: self.span_from(first),
                         message: what,
+                        kind: ErrorKind::ArgumentType {
+                            argument: a.name,
+                            expected: a.ty,
+                            found: Found::Numbers,
+                        },
                     });
                 }
                 if a.ty == ArgType::Ints && self.nums.real {
@@ -714,6 +807,11 @@ impl<R: Read> Parser<R> {
                             "{} expects an array of integers for {}, found real numbers",
                             spec.name, a.name
                         ),
+                        kind: ErrorKind::ArgumentType {
+                            argument: a.name,
+                            expected: a.ty,
+                            found: Found::Real,
+                        },
                     });
                 }
                 self.warnings.push(Failure {
@@ -724,6 +822,7 @@ impl<R: Read> Parser<R> {
                         a.ty.describe(),
                         a.name
                     ),
+                    kind: ErrorKind::MissingBrackets,
                 });
                 return Ok(if a.ty == ArgType::Ints {
                     Arg::Ints(self.nums.ints.clone())
@@ -796,7 +895,17 @@ impl<R: Read> Parser<R> {
                             count(),
                             names()
                         );
-                        return Err(self.fail(Some(spec), what));
+                        let kind = match run[k..].iter().take(m).find(|a| a.ty == ArgType::Int) {
+                            Some(a) => ErrorKind::ArgumentType {
+                                argument: a.name,
+                                expected: a.ty,
+                                found: Found::RealArray,
+                            },
+                            None => ErrorKind::ArgumentCount {
+                                argument: run[n - 1].name,
+                            },
+                        };
+                        return Err(self.fail(Some(spec), what, kind));
                     }
                     standard &= k == 0 && brackets == 0 && m == n;
                     brackets += 1;
@@ -821,12 +930,16 @@ impl<R: Read> Parser<R> {
                         count(),
                         names()
                     );
+                    let kind = ErrorKind::ArgumentCount {
+                        argument: run[k].name,
+                    };
                     if let TokenKind::Error(_) = self.cur.kind {
-                        return Err(self.fail(Some(spec), what));
+                        return Err(self.fail(Some(spec), what, kind));
                     }
                     return Err(Failure {
                         span: self.span_from(first),
                         message: what,
+                        kind,
                     });
                 }
                 _ => {
@@ -837,7 +950,7 @@ impl<R: Read> Parser<R> {
                         names(),
                         self.describe()
                     );
-                    return Err(self.fail(Some(spec), what));
+                    return Err(self.fail(Some(spec), what, self.missing_or_type(&run[k])));
                 }
             }
             self.bump();
@@ -855,6 +968,9 @@ impl<R: Read> Parser<R> {
                             count(),
                             names()
                         ),
+                        kind: ErrorKind::ArgumentCount {
+                            argument: run[n - 1].name,
+                        },
                     })
                 }
                 _ => {
@@ -865,7 +981,7 @@ impl<R: Read> Parser<R> {
                         names(),
                         self.describe()
                     );
-                    return Err(self.fail(Some(spec), what));
+                    return Err(self.fail(Some(spec), what, ErrorKind::UnclosedArray));
                 }
             }
         }
@@ -888,6 +1004,7 @@ impl<R: Read> Parser<R> {
             self.warnings.push(Failure {
                 span: self.span_from(first),
                 message: what,
+                kind: ErrorKind::ExtraBrackets,
             });
         }
         Ok(())
@@ -902,7 +1019,7 @@ impl<R: Read> Parser<R> {
         let start = self.span();
         let v = self.array(Some(spec))?;
         let found = v.describe();
-        let bad = |p: &Self, found: String| Failure {
+        let bad = |p: &Self, found: String, kind| Failure {
             span: p.span_from(start),
             message: format!(
                 "{} expects {} for {}, found {found}",
@@ -910,12 +1027,20 @@ impl<R: Read> Parser<R> {
                 a.ty.describe(),
                 a.name
             ),
+            kind,
+        };
+        let wrong_type = ErrorKind::ArgumentType {
+            argument: a.name,
+            expected: a.ty,
+            found: v.found(),
         };
         let Some(v) = v.into_floats() else {
-            return Err(bad(self, found.to_string()));
+            return Err(bad(self, found.to_string(), wrong_type));
         };
-        v.try_into()
-            .map_err(|v: Vec<f32>| bad(self, format!("{} numbers", v.len())))
+        v.try_into().map_err(|v: Vec<f32>| {
+            let kind = ErrorKind::ArgumentCount { argument: a.name };
+            bad(self, format!("{} numbers", v.len()), kind)
+        })
     }
 
     /// A bracketed array (§1.5): numbers or strings, not both; one real makes the whole array real.
@@ -962,7 +1087,8 @@ impl<R: Read> Parser<R> {
                     return Err(self.mixed(spec))
                 }
                 TokenKind::LBracket => {
-                    return Err(self.fail(spec, in_request(spec, "arrays do not nest".into())));
+                    let what = in_request(spec, "arrays do not nest".into());
+                    return Err(self.fail(spec, what, ErrorKind::NestedArray));
                 }
                 k if k.ends_request() => {
                     let what = format!(
@@ -971,9 +1097,10 @@ impl<R: Read> Parser<R> {
                         open.col,
                         self.describe()
                     );
-                    return Err(self.fail(spec, in_request(spec, what)));
+                    return Err(self.fail(spec, in_request(spec, what), ErrorKind::UnclosedArray));
                 }
-                _ => return Err(self.fail(spec, String::new())),
+                // A binary float array inside brackets (or a malformed token, which reports itself).
+                _ => return Err(self.fail(spec, String::new(), ErrorKind::NestedArray)),
             }
             self.bump();
         }
@@ -992,6 +1119,7 @@ impl<R: Read> Parser<R> {
         Failure {
             span: self.span(),
             message: in_request(spec, "array mixes strings and numbers".into()),
+            kind: ErrorKind::MixedArray,
         }
     }
 
@@ -1031,7 +1159,10 @@ impl<R: Read> Parser<R> {
                                 | TokenKind::FloatArray
                         )
                     {
-                        if let Some(Arg::Handle(Handle::Str(h))) = self.args.last() {
+                        if let (Some(Arg::Handle(Handle::Str(h))), Some(handle)) = (
+                            self.args.last(),
+                            spec.args.iter().find(|a| a.ty == ArgType::Handle),
+                        ) {
                             // `LightSource "ambientlight" "intensity" 0.5`: the handle is missing (§8 item 9);
                             // taking the parameter name as the handle would mis-assign everything after it.
                             let what = format!(
@@ -1041,7 +1172,10 @@ impl<R: Read> Parser<R> {
                                 h.to_string_lossy(),
                                 self.describe()
                             );
-                            return Err(self.fail(Some(spec), what));
+                            let kind = ErrorKind::ArgumentCount {
+                                argument: handle.name,
+                            };
+                            return Err(self.fail(Some(spec), what, kind));
                         }
                     }
                     let what = format!(
@@ -1049,7 +1183,10 @@ impl<R: Read> Parser<R> {
                         spec.name,
                         self.describe()
                     );
-                    self.trailing = Some(self.fail(Some(spec), what));
+                    let kind = ErrorKind::ExpectedParameterName {
+                        found: self.found(),
+                    };
+                    self.trailing = Some(self.fail(Some(spec), what, kind));
                     break;
                 }
             }
@@ -1111,7 +1248,7 @@ impl<R: Read> Parser<R> {
                     token.to_string_lossy(),
                     self.describe()
                 );
-                return Err(self.fail(spec, what));
+                return Err(self.fail(spec, what, ErrorKind::ParameterWithoutValue));
             }
         };
         self.bump();
@@ -1155,6 +1292,7 @@ impl<R: Read> Parser<R> {
         self.warnings.push(Failure {
             span: self.span_from(first),
             message,
+            kind: ErrorKind::MissingBrackets,
         });
         if nums.real {
             Value::Floats(nums.floats.clone())
@@ -1184,7 +1322,10 @@ impl<R: Read> Parser<R> {
                 );
                 // The request is complete (§1.8: it ends at its last argument): keep it, and report and skip
                 // what follows as its own error.
-                self.trailing = Some(self.fail(Some(spec), what));
+                let kind = ErrorKind::ExtraTokens {
+                    found: self.found(),
+                };
+                self.trailing = Some(self.fail(Some(spec), what, kind));
                 Ok(ParamList::new())
             }
         }
@@ -1199,7 +1340,7 @@ impl<R: Read> Parser<R> {
                 k if k.ends_request() => break,
                 TokenKind::RBracket => {
                     let what = format!("unexpected ] in {}", name.to_string_lossy());
-                    return Err(self.fail(None, what));
+                    return Err(self.fail(None, what, ErrorKind::StrayBracket));
                 }
                 // One value at a time: numbers stay as written (no RiCPP loose-array reading here).
                 TokenKind::Int(v) => {

@@ -1,0 +1,242 @@
+//! Every parse diagnostic carries the kind that says what it is about (ri-validate gives each kind its code),
+//! with its data; the kind follows what was found, not only where the parser was.
+
+use rib_ast::ArgType;
+use rib_lexer::{parse_bytes, ErrorKind, Found, Parser, Severity};
+use std::io::{self, Read};
+
+/// The kinds of the diagnostics of `src`, in stream order, with their severities.
+fn kinds(src: &[u8]) -> Vec<(Severity, ErrorKind)> {
+    parse_bytes(src)
+        .into_iter()
+        .filter_map(|i| i.err())
+        .map(|e| (e.severity, e.kind))
+        .collect()
+}
+
+fn error(src: &[u8], kind: ErrorKind) {
+    assert_eq!(
+        kinds(src),
+        vec![(Severity::Error, kind)],
+        "{}",
+        String::from_utf8_lossy(src)
+    );
+}
+
+fn warning(src: &[u8], kind: ErrorKind) {
+    assert_eq!(
+        kinds(src),
+        vec![(Severity::Warning, kind)],
+        "{}",
+        String::from_utf8_lossy(src)
+    );
+}
+
+#[test]
+fn the_lexers_errors() {
+    error(b"Surface \"plastic", ErrorKind::UnterminatedString);
+    error(b"\"abc", ErrorKind::UnterminatedString);
+    error(b"Translate 0 0 1e\n", ErrorKind::InvalidNumber);
+    error(b"Translate 0 0 01a3\n", ErrorKind::InvalidNumber);
+    error(
+        b"FrameBegin 4294967296\n",
+        ErrorKind::NumberOverflow { real: false },
+    );
+    error(
+        b"Translate 0 0 1e39\n",
+        ErrorKind::NumberOverflow { real: true },
+    );
+    error(b"Translate 0 0 \x01 5\n", ErrorKind::UnexpectedByte(1));
+}
+
+#[test]
+fn binary_tokens_cut_off_or_malformed() {
+    // 0200: a one-byte integer, with no byte after it.
+    error(
+        b"Translate 0 0 \x80",
+        ErrorKind::TruncatedBinary {
+            rispec: "protocolbotch",
+        },
+    );
+    // 0310 with a count of 2 and 4 of the 8 bytes.
+    error(
+        b"Translate \xc8\x02\0\0\0\0",
+        ErrorKind::TruncatedBinary {
+            rispec: "protocolbotch",
+        },
+    );
+    // 0247: reserved.
+    error(
+        b"Translate 0 0 \xa7\n",
+        ErrorKind::BadBinary { rispec: "badtoken" },
+    );
+    // 0246 with a request code nothing defined.
+    error(
+        b"\xa6\x05\nWorldBegin\n",
+        ErrorKind::BadBinary {
+            rispec: "badripcode",
+        },
+    );
+    error(
+        b"Surface \xcf\x07\n",
+        ErrorKind::BadBinary {
+            rispec: "badstringtoken",
+        },
+    );
+}
+
+#[test]
+fn arguments_missing_or_of_the_wrong_type() {
+    error(
+        b"1\nWorldBegin\nWorldEnd\n",
+        ErrorKind::ExpectedRequest {
+            found: Found::Integer,
+        },
+    );
+    error(
+        b"Sphere 1 -1 1\nWorldEnd\n",
+        ErrorKind::ArgumentCount {
+            argument: "thetamax",
+        },
+    );
+    error(
+        b"FrameBegin\n",
+        ErrorKind::ArgumentCount { argument: "frame" },
+    );
+    error(
+        b"Sphere [1 -1 1 360 5]\n",
+        ErrorKind::ArgumentCount {
+            argument: "thetamax",
+        },
+    );
+    error(
+        b"ConcatTransform [1 0 0 1]\n",
+        ErrorKind::ArgumentCount {
+            argument: "transform",
+        },
+    );
+    // The handle of a LightSource left out: its first parameter name taken for it.
+    error(
+        b"LightSource \"ambientlight\" \"intensity\" 0.5\n",
+        ErrorKind::ArgumentCount { argument: "handle" },
+    );
+    error(
+        b"Translate 0 0 \"five\"\n",
+        ErrorKind::ArgumentType {
+            argument: "dz",
+            expected: ArgType::Float,
+            found: Found::String,
+        },
+    );
+    error(
+        b"FrameBegin 1.0\n",
+        ErrorKind::ArgumentType {
+            argument: "frame",
+            expected: ArgType::Int,
+            found: Found::Real,
+        },
+    );
+    error(
+        b"Surface [\"plastic\"]\n",
+        ErrorKind::ArgumentType {
+            argument: "name",
+            expected: ArgType::Str,
+            found: Found::OpenBracket,
+        },
+    );
+    error(
+        b"ColorSamples [\"a\"] [1 1 1]\n",
+        ErrorKind::ArgumentType {
+            argument: "nrgb",
+            expected: ArgType::Floats,
+            found: Found::StringArray,
+        },
+    );
+    error(
+        b"ColorSamples 1 1 1 1 1 1\n",
+        ErrorKind::ArgumentType {
+            argument: "nrgb",
+            expected: ArgType::Floats,
+            found: Found::Numbers,
+        },
+    );
+}
+
+#[test]
+fn arrays_and_brackets() {
+    error(b"MotionBegin [0 1\nMotionEnd\n", ErrorKind::UnclosedArray);
+    error(b"Sphere [1 -1 1 360\nWorldEnd\n", ErrorKind::UnclosedArray);
+    error(b"Polygon \"P\" [0 [1 2] 3]\n", ErrorKind::NestedArray);
+    error(
+        b"Polygon \"P\" [0 0 \xc8\x01\0\0\0\0]\n",
+        ErrorKind::NestedArray,
+    );
+    error(b"Sphere 1 -1 1 ] 360\n", ErrorKind::StrayBracket);
+    error(b"Frobnicate 1 ]\n", ErrorKind::StrayBracket);
+    error(b"WorldBegin ]\n", ErrorKind::StrayBracket);
+    error(b"Polygon \"P\" [0 \"a\"]\n", ErrorKind::MixedArray);
+}
+
+#[test]
+fn parameter_lists_and_what_follows_a_request() {
+    error(
+        b"Surface \"plastic\" \"Kd\"\nWorldEnd\n",
+        ErrorKind::ParameterWithoutValue,
+    );
+    error(
+        b"Surface \"plastic\" 0.5\n",
+        ErrorKind::ExpectedParameterName { found: Found::Real },
+    );
+    error(
+        b"WorldBegin 3\n",
+        ErrorKind::ExtraTokens {
+            found: Found::Integer,
+        },
+    );
+    // Kept: the request before the stray tokens is in the stream.
+    let items = parse_bytes(b"WorldBegin 3\n");
+    assert!(items[0].is_ok() && items[1].is_err(), "{items:?}");
+}
+
+#[test]
+fn the_dialect_warnings_and_the_end_marker() {
+    warning(b"Format [640 480 1]\n", ErrorKind::ExtraBrackets);
+    warning(b"Sphere [1 -1] 1 360\n", ErrorKind::ExtraBrackets);
+    warning(
+        b"Surface \"plastic\" \"Kd\" 0.5 0.6\n",
+        ErrorKind::MissingBrackets,
+    );
+    warning(
+        b"Polygon \"P\" 0 0 0 1 0 0 1 1 0\n",
+        ErrorKind::MissingBrackets,
+    );
+    warning(b"ColorSamples [1 1 1] 1 1 1\n", ErrorKind::MissingBrackets);
+    warning(b"WorldBegin\n\xffWorldEnd\n", ErrorKind::EndMarker);
+}
+
+/// Gives its bytes, then fails.
+struct Failing(&'static [u8]);
+
+impl Read for Failing {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        if self.0.is_empty() {
+            return Err(io::Error::new(io::ErrorKind::InvalidData, "bad sector"));
+        }
+        let n = self.0.len().min(buf.len());
+        buf[..n].copy_from_slice(&self.0[..n]);
+        self.0 = &self.0[n..];
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_read_error_keeps_the_readers_kind() {
+    let items: Vec<_> = Parser::new(Failing(b"WorldBegin\n")).collect();
+    let errors: Vec<_> = items.iter().filter_map(|i| i.as_ref().err()).collect();
+    assert_eq!(errors.len(), 1, "{items:?}");
+    assert_eq!(
+        errors[0].kind,
+        ErrorKind::ReadError(io::ErrorKind::InvalidData)
+    );
+    assert_eq!(errors[0].message, "read error: bad sector");
+}
