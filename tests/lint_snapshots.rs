@@ -28,7 +28,7 @@ const FLAGGED: &[(&str, &[&str], &str)] = &[
     ),
     (
         "aqsis__aqsis/testing__regression__RIBs__Bugs__Bug1546943__Bug1546943.rib",
-        &["E0001"],
+        &["E0048"],
         "the parse error of tests/conformance.rs: a comment ended by a lone CR leaves a parameter after Quantize",
     ),
     (
@@ -40,7 +40,7 @@ const FLAGGED: &[(&str, &[&str], &str)] = &[
     ),
     (
         "s-cherepanov__ricpp/ricpp2__RibSamples__rmandecl.rib",
-        &["E0001"],
+        &["E0040"],
         "the parse errors of tests/conformance.rs: Declare without its declaration string",
     ),
 ];
@@ -116,7 +116,7 @@ fn every_rule_has_an_ok_and_a_bad_case() {
         .collect();
     for n in &names {
         let rule = n.trim_end_matches("-ok").trim_end_matches("-bad");
-        if rule.starts_with("lint-seed-") || rule == "lint-parse" {
+        if rule.starts_with("lint-seed-") || rule.starts_with("lint-parse") {
             continue;
         }
         for twin in [format!("{rule}-ok"), format!("{rule}-bad")] {
@@ -134,7 +134,9 @@ fn every_rule_has_an_ok_and_a_bad_case() {
             .1,
         );
     }
-    for c in ri_validate::CODES {
+    // But the fallbacks of parse diagnostics with no code of their own, which no input gives.
+    let fallback = |c: &ri_validate::Code| c.code == "E0001" || c.code == "W0001";
+    for c in ri_validate::CODES.iter().filter(|c| !fallback(c)) {
         assert!(
             all.contains(&format!("\"code\":\"{}\"", c.code)),
             "no corpus/lint-*.rib gives {}",

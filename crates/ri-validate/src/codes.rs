@@ -2,6 +2,7 @@
 //! (code and severity in every report) and by the generated page `docs/lint-codes.md` (see [`markdown`]).
 //! A code never changes meaning once published; a retired rule keeps its number.
 
+use rib_ast::ErrorKind;
 pub use rib_ast::Severity;
 
 /// One rule: its stable code, what it checks, and a wrong and a right RIB example (both complete streams;
@@ -42,14 +43,17 @@ macro_rules! codes {
 }
 
 codes! {
-    /// Any error of the parser: the request is not in the stream.
+    /// The fallback of parse errors: an error of a kind with no code of its own.
     PARSE_ERROR = "E0001" "parse-error" Error {
-        title: "The request could not be read",
-        explanation: "The parser could not read the request (a malformed number or string, a missing or \
-            wrong-typed argument, stray tokens after a complete request). The request is left out of the stream \
-            and reading resumes at the next request name (RIB-FACTS §1).",
-        wrong: "WorldBegin\nTranslate 0 0 \"five\"\nWorldEnd\n",
-        right: "WorldBegin\nTranslate 0 0 5\nWorldEnd\n",
+        title: "The request could not be read (no more specific code)",
+        explanation: "The fallback code of parse errors: an error that the parser or the input layer reports \
+            with no code of its own. Every error the parser is known to report has one (E0033 to E0049: a \
+            malformed number or string, a missing or wrong-typed argument, a bracket error, stray tokens...), so \
+            no input is known to give E0001; it stays so that a new kind of parse error is still reported as an \
+            error. The request is left out of the stream and reading resumes at the next request name. (Before \
+            the specific codes, every parse error was E0001.) The examples are empty: no input gives this code.",
+        wrong: "# No input gives E0001: every parse error known has its own code.\n",
+        right: "# No input gives E0001: every parse error known has its own code.\n",
     }
     UNKNOWN_REQUEST = "E0002" "unknown-request" Error {
         title: "Unknown request",
@@ -330,14 +334,163 @@ codes! {
         wrong: "WorldBegin\nNuPatch 2 2 [0 1 0 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\nWorldEnd\n",
         right: "WorldBegin\nNuPatch 2 2 [0 0 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\nWorldEnd\n",
     }
-    /// The parser's warnings: input read in another implementation's dialect, or a stream end marker.
-    PARSE_WARNING = "W0001" "parse-warning" Warning {
-        title: "Read in another implementation's dialect",
-        explanation: "The request is read as RIB allows only in another implementation (RiCPP's loose brackets, \
-            RIB-FACTS §1.7), or a 0377 byte ended the stream early (§8 item 19). The request is kept with the \
-            meaning that dialect gives it.",
-        wrong: "Format [640 480 1]\n",
+    UNTERMINATED_STRING = "E0033" "unterminated-string" Error {
+        title: "String without its closing quote",
+        explanation: "A string runs from its opening `\"` to the next `\"` that no backslash escapes \
+            (RISpec 3.2 Appendix C); this one has none before the end of the input, so it swallows the rest of \
+            the file. The request it stands in is left out of the stream.",
+        wrong: "Surface \"plastic\nSides 2\n",
+        right: "Surface \"plastic\"\nSides 2\n",
+    }
+    INVALID_NUMBER = "E0034" "invalid-number" Error {
+        title: "Malformed number",
+        explanation: "A word that starts like a number (a digit, a sign or a point) but is not one: an \
+            exponent without digits (`1e`), a sign or a point alone, digits running into letters (`01a3`, \
+            `10px`). RIB numbers are integers or reals as C writes them (RISpec 3.2 Appendix C). The request is \
+            left out of the stream.",
+        wrong: "WorldBegin\nTranslate 0 0 1e\nWorldEnd\n",
+        right: "WorldBegin\nTranslate 0 0 1e1\nWorldEnd\n",
+    }
+    NUMBER_OVERFLOW = "E0035" "number-overflow" Error {
+        title: "Number too large",
+        explanation: "An integer outside 32 bits (−2147483648 to 2147483647) or a real beyond the 32-bit \
+            float range (about 3.4e38): RIB integers and reals are 32-bit (RISpec 3.2 Appendix C, the binary \
+            encoding's sizes). The number is not wrapped or clamped: the request is left out of the stream.",
+        wrong: "FrameBegin 4294967296\nFrameEnd\n",
+        right: "FrameBegin 1\nFrameEnd\n",
+    }
+    UNEXPECTED_BYTE = "E0036" "unexpected-byte" Error {
+        title: "Control byte outside any token",
+        explanation: "A control byte (below 040, other than space, tab, line feed, carriage return, form feed \
+            and vertical tab) stands between tokens, where RIB allows only whitespace (RISpec 3.2 Appendix C). \
+            It often means a binary file read as text, or a file damaged in transfer. The request it stands in \
+            is left out of the stream.",
+        wrong: "WorldBegin\nTranslate 0 0 <001> 5\nWorldEnd\n",
+        right: "WorldBegin\nTranslate 0 0 5\nWorldEnd\n",
+    }
+    TRUNCATED_BINARY = "E0037" "truncated-binary-token" Error {
+        title: "Binary token cut off by the end of the input",
+        explanation: "A binary RIB token (a byte from 0200 up; RISpec 3.2 Appendix C, binary encoding) needs \
+            more bytes than the input has: a number, a string or a float array whose bytes or declared length run \
+            past the end. The message names the code and the bytes missing; RISpec reports it as \
+            `protocolbotch`. The file is most likely cut short.",
+        wrong: "Translate 0 0 <200>",
+        right: "Translate 0 0 <200 005>",
+    }
+    BAD_BINARY = "E0038" "bad-binary-token" Error {
+        title: "Malformed binary token",
+        explanation: "A binary RIB token that cannot be read (RISpec 3.2 Appendix C, binary encoding; the \
+            message gives the RISpec error name): a reserved code (`badtoken`), a request or string reference \
+            that no definition made (`badripcode`, `badstringtoken`), a definition not followed by its string \
+            (`protocolbotch`), a string or array over the size limit (`stringtoobig`, `arraytoobig`), or \
+            definitions over the limit (`limitcheck`). Here request code 5 is used without its 0314 \
+            definition.",
+        wrong: "WorldBegin\n<246 005> 1 -1 1 360\nWorldEnd\n",
+        right: "<314 005> \"Sphere\"\nWorldBegin\n<246 005> 1 -1 1 360\nWorldEnd\n",
+    }
+    EXPECTED_REQUEST = "E0039" "expected-request" Error {
+        title: "Value where a request name belongs",
+        explanation: "A RIB stream is a sequence of requests, each a name followed by its arguments (RISpec \
+            3.2 Appendix C); at the start of the stream a number, string or bracket stands where the first \
+            request name belongs. Request names are not quoted. Everything up to the next request name is \
+            skipped.",
+        wrong: "\"Display\" \"out.tif\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n",
+        right: "Display \"out.tif\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n",
+    }
+    ARGUMENT_COUNT = "E0040" "argument-count" Error {
+        title: "Wrong number of arguments",
+        explanation: "The request has fewer values than its positional arguments need (the next request or \
+            the end of the input comes first), more numbers in one pair of brackets than it takes, or an array \
+            argument of the wrong length (a matrix takes 16 numbers, a bound 6); each request's arguments are \
+            listed in RISpec 3.2 (its RIB binding). A LightSource whose handle is missing is reported here too. \
+            The request is left out of the stream.",
+        wrong: "WorldBegin\nSphere 1 -1 1\nWorldEnd\n",
+        right: "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    }
+    ARGUMENT_TYPE = "E0041" "argument-type" Error {
+        title: "Argument of the wrong type",
+        explanation: "A positional argument has the wrong type: a string where a number belongs, a real \
+            where an integer belongs (FrameBegin 1.0), an array of strings for an array of numbers, loose \
+            numbers where an array must be bracketed. Each request's argument types are in RISpec 3.2 (its RIB \
+            binding); the message names the argument, what it takes and what was found. The request is left out \
+            of the stream.",
+        wrong: "WorldBegin\nTranslate 0 0 \"five\"\nWorldEnd\n",
+        right: "WorldBegin\nTranslate 0 0 5\nWorldEnd\n",
+    }
+    UNCLOSED_ARRAY = "E0042" "unclosed-array" Error {
+        title: "Array not closed",
+        explanation: "A `[` opens an array that no `]` closes before the next request name or the end of the \
+            input (RISpec 3.2 Appendix C: an array is a bracketed list of numbers or of strings). The message \
+            says where the array was opened. The request is left out of the stream.",
+        wrong: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0\nWorldEnd\n",
+        right: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0]\nWorldEnd\n",
+    }
+    NESTED_ARRAY = "E0043" "nested-array" Error {
+        title: "Array inside an array",
+        explanation: "Arrays do not nest (RISpec 3.2 Appendix C): points, colors and matrices are written as \
+            one flat array of their numbers. A binary float array inside brackets is an array inside an array \
+            too. The request is left out of the stream.",
+        wrong: "WorldBegin\nPolygon \"P\" [[0 0 0] [1 0 0] [1 1 0]]\nWorldEnd\n",
+        right: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0]\nWorldEnd\n",
+    }
+    STRAY_BRACKET = "E0044" "stray-bracket" Error {
+        title: "`]` that closes no array",
+        explanation: "A `]` with no `[` before it in the request (RISpec 3.2 Appendix C). After a complete \
+            request the request is kept and the bracket, with what follows it up to the next request name, is \
+            skipped; inside a request the request is left out of the stream.",
+        wrong: "WorldBegin\nSphere 1 -1 1 360]\nWorldEnd\n",
+        right: "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
+    }
+    MIXED_ARRAY = "E0045" "mixed-array" Error {
+        title: "Array of strings and numbers",
+        explanation: "An array holds numbers or strings, not both (RISpec 3.2 Appendix C). The request is left \
+            out of the stream.",
+        wrong: "WorldBegin\nSurface \"paintedplastic\" \"texturename\" [\"grid.tx\" 1]\nWorldEnd\n",
+        right: "WorldBegin\nSurface \"paintedplastic\" \"texturename\" [\"grid.tx\"]\nWorldEnd\n",
+    }
+    PARAMETER_WITHOUT_VALUE = "E0046" "parameter-without-value" Error {
+        title: "Parameter without a value",
+        explanation: "A parameter list alternates names and values (RISpec 3.2: each token is followed by its \
+            value); this name is followed by the next request, the end of the input or something that is not a \
+            value. The request is left out of the stream.",
+        wrong: "WorldBegin\nSurface \"plastic\" \"Kd\"\nWorldEnd\n",
+        right: "WorldBegin\nSurface \"plastic\" \"Kd\" 0.5\nWorldEnd\n",
+    }
+    EXPECTED_PARAMETER_NAME = "E0047" "expected-parameter-name" Error {
+        title: "Value where a parameter name belongs",
+        explanation: "After the positional arguments, a request's parameter list is a sequence of names \
+            (strings) each followed by its value (RISpec 3.2); here a value stands where a name belongs, often \
+            because a name was left out. The request up to there is kept, and what follows up to the next \
+            request name is skipped.",
+        wrong: "WorldBegin\nSurface \"plastic\" 0.5\nWorldEnd\n",
+        right: "WorldBegin\nSurface \"plastic\" \"Kd\" 0.5\nWorldEnd\n",
+    }
+    EXTRA_TOKENS = "E0048" "extra-tokens" Error {
+        title: "Values after a complete request",
+        explanation: "The request takes no parameter list and all its arguments are read, but values follow it \
+            before the next request name (a request ends at its last argument). The request is kept, and what \
+            follows it up to the next request name is skipped.",
+        wrong: "WorldBegin\nAttributeBegin 3\nAttributeEnd\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nAttributeEnd\nWorldEnd\n",
+    }
+    READ_ERROR = "E0049" "read-error" Error {
+        title: "The input could not be read",
+        explanation: "Reading the input failed before its end: a disk or network error, or a gzip-compressed \
+            file that is corrupt or cut short. The message gives the system's error. Nothing after the failure \
+            is checked. (`<read error>` in the example marks where reading fails.)",
+        wrong: "Format 640 480 1\n<read error>",
         right: "Format 640 480 1\n",
+    }
+    /// The fallback of parse warnings: a warning of a kind with no code of its own.
+    PARSE_WARNING = "W0001" "parse-warning" Warning {
+        title: "Input read with a warning (no more specific code)",
+        explanation: "The fallback code of parse warnings: a warning that the parser or the input layer reports \
+            with no code of its own, such as a RunProgram whose answer ends without its 0377 byte (when `rib \
+            render` runs programs). The dialect warnings have their own codes (W0006, W0007), as does a 0377 \
+            byte that ends a stream early (W0008). (Before them, every parse warning was W0001.) The examples \
+            are empty: `rib lint` runs no program, and no input it reads gives this code.",
+        wrong: "# No input rib lint reads gives W0001.\n",
+        right: "# No input rib lint reads gives W0001.\n",
     }
     UNDECLARED_PARAMETER = "W0002" "undeclared-parameter" Warning {
         title: "Undeclared parameter",
@@ -368,6 +521,69 @@ codes! {
         wrong: "WorldBegin\nReadArchive \"no-such-archive.rib\"\nWorldEnd\n",
         right: "ArchiveBegin \"part\"\nSphere 1 -1 1 360\nArchiveEnd\nWorldBegin\nReadArchive \"part\"\nWorldEnd\n",
     }
+    // W0005 is reserved for procedurals not expanded (`ErrorKind::ProceduralNotExpanded`).
+    EXTRA_BRACKETS = "W0006" "extra-brackets" Warning {
+        title: "Brackets around numeric arguments",
+        explanation: "RISpec allows brackets around a request's numeric arguments only for the groups it names \
+            (the numbers of a quadric, a bound, a matrix), and then only around all of them (RISpec 3.2 Appendix \
+            C); here brackets stand around arguments that take none, or around part of a group. RiCPP reads \
+            them; so does rib, keeping the request with the values read, and warns because other renderers \
+            reject it.",
+        wrong: "Format [640 480 1]\n",
+        right: "Format 640 480 1\n",
+    }
+    MISSING_BRACKETS = "W0007" "missing-brackets" Warning {
+        title: "Array written without brackets",
+        explanation: "An array argument, or a parameter value of more than one number, is written as loose \
+            numbers (or one string) without brackets; RISpec allows a value without brackets only when it is \
+            one number or one string (RISpec 3.2 Appendix C). RiCPP reads the loose values as the array; so \
+            does rib, keeping the request, and warns because other renderers reject it.",
+        wrong: "WorldBegin\nPolygon \"P\" 0 0 0 1 0 0 1 1 0\nWorldEnd\n",
+        right: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0]\nWorldEnd\n",
+    }
+    END_MARKER = "W0008" "end-marker" Warning {
+        title: "Stream ended by a 0377 byte",
+        explanation: "The byte 0377 ends the answer of a RunProgram procedural (RISpec 3.2 §5.7, \
+            RiProcRunProgram); Aqsis and Pixie also stop reading any stream there. One stands in this stream \
+            before its end, so what follows it is not read. (`<377>` in the example is that byte.)",
+        wrong: "WorldBegin\nWorldEnd\n<377>FrameBegin 2\nFrameEnd\n",
+        right: "WorldBegin\nWorldEnd\nFrameBegin 2\nFrameEnd\n",
+    }
+}
+
+/// The code of a parse diagnostic (the parser's or the input layer's) of `kind`: the kind's own, or for a kind
+/// with none, the fallback E0001 or W0001 by `severity`.
+pub fn of_parse(kind: ErrorKind, severity: Severity) -> &'static Code {
+    let fallback = match severity {
+        Severity::Error => &PARSE_ERROR,
+        Severity::Warning => &PARSE_WARNING,
+    };
+    match kind {
+        ErrorKind::Syntax => fallback,
+        ErrorKind::ArchiveNotRead => &ARCHIVE_NOT_READ,
+        // W0005 is reserved for it; until that code is in the table, the fallback.
+        ErrorKind::ProceduralNotExpanded => fallback,
+        ErrorKind::UnterminatedString => &UNTERMINATED_STRING,
+        ErrorKind::InvalidNumber => &INVALID_NUMBER,
+        ErrorKind::NumberOverflow { .. } => &NUMBER_OVERFLOW,
+        ErrorKind::UnexpectedByte(_) => &UNEXPECTED_BYTE,
+        ErrorKind::TruncatedBinary { .. } => &TRUNCATED_BINARY,
+        ErrorKind::BadBinary { .. } => &BAD_BINARY,
+        ErrorKind::ExpectedRequest { .. } => &EXPECTED_REQUEST,
+        ErrorKind::ArgumentCount { .. } => &ARGUMENT_COUNT,
+        ErrorKind::ArgumentType { .. } => &ARGUMENT_TYPE,
+        ErrorKind::UnclosedArray => &UNCLOSED_ARRAY,
+        ErrorKind::NestedArray => &NESTED_ARRAY,
+        ErrorKind::StrayBracket => &STRAY_BRACKET,
+        ErrorKind::MixedArray => &MIXED_ARRAY,
+        ErrorKind::ParameterWithoutValue => &PARAMETER_WITHOUT_VALUE,
+        ErrorKind::ExpectedParameterName { .. } => &EXPECTED_PARAMETER_NAME,
+        ErrorKind::ExtraTokens { .. } => &EXTRA_TOKENS,
+        ErrorKind::ReadError(_) => &READ_ERROR,
+        ErrorKind::ExtraBrackets => &EXTRA_BRACKETS,
+        ErrorKind::MissingBrackets => &MISSING_BRACKETS,
+        ErrorKind::EndMarker => &END_MARKER,
+    }
 }
 
 /// Finds a code by its number (`"E0003"`).
@@ -382,7 +598,10 @@ pub fn markdown() -> String {
          <!-- Generated from crates/ri-validate/src/codes.rs by its tests: do not edit. To regenerate, run\n     \
          UPDATE_LINT_DOCS=1 cargo test -p ri-validate --test codes -->\n\n\
          Errors (`E`) make `rib lint` exit with status 1; warnings (`W`) do too under `--deny warnings`.\n\
-         Every example below is linted by the tests: the wrong one gives its code, the right one nothing.\n\n\
+         Every example below is linted by the tests: the wrong one gives its code (but for the fallbacks E0001 \
+         and W0001, which no input gives), the right one nothing.\n\
+         In the examples, `<ooo ...>` stands for bytes written in octal (binary RIB, control bytes), which text \
+         cannot show, and `<read error>` for the point where reading the input fails.\n\n\
          | code | name | severity | title |\n|---|---|---|---|\n",
     );
     for c in CODES {
@@ -395,6 +614,14 @@ pub fn markdown() -> String {
             c.title
         ));
     }
+    // An example that ends where the input ends (a token cut off, a read error) has no last line feed.
+    let lines = |e: &str| {
+        if e.ends_with('\n') {
+            e.to_string()
+        } else {
+            format!("{e}\n")
+        }
+    };
     for c in CODES {
         s.push_str(&format!(
             "\n## {}\n\n`{}` ({}): **{}**\n\n{}\n\nWrong:\n\n```rib\n{}```\n\nRight:\n\n```rib\n{}```\n",
@@ -403,8 +630,8 @@ pub fn markdown() -> String {
             c.severity.name(),
             c.title,
             c.explanation,
-            c.wrong,
-            c.right
+            lines(c.wrong),
+            lines(c.right)
         ));
     }
     s

@@ -2,9 +2,8 @@
 //! It is a miette report; the source text is the caller's to attach (`rib lint` reads only the lines around
 //! each span).
 
-use crate::codes::{Code, Severity, ARCHIVE_NOT_READ, PARSE_ERROR, PARSE_WARNING};
-use rib_ast::Span;
-use rib_lexer::ParseError;
+use crate::codes::{self, Code, Severity};
+use rib_ast::{ParseError, Span};
 use std::fmt;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -49,16 +48,13 @@ impl Diagnostic {
         }
     }
 
-    /// A parser diagnostic under its code: E0001 for errors, W0001 for dialect warnings.
+    /// A parse diagnostic (the parser's or the input layer's) under the code of its kind.
     pub fn from_parse(e: &ParseError) -> Self {
-        let code = if e.kind == rib_lexer::ErrorKind::ArchiveNotRead {
-            &ARCHIVE_NOT_READ
-        } else if e.is_error() {
-            &PARSE_ERROR
-        } else {
-            &PARSE_WARNING
-        };
-        Diagnostic::new(code, e.span, e.message.clone())
+        Diagnostic::new(
+            codes::of_parse(e.kind, e.severity),
+            e.span,
+            e.message.clone(),
+        )
     }
 
     pub fn is_error(&self) -> bool {

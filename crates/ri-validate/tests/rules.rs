@@ -111,16 +111,16 @@ fn block_errors_are_reported_once() {
 fn a_begin_that_fails_to_parse_still_opens_its_block() {
     check(
         "FrameBegin 1.0\nWorldBegin\nWorldEnd\nFrameEnd\n",
-        &["E0001"],
+        &["E0041"],
     );
     // Stray tokens after a complete request: the request is in the stream once.
     check(
         "WorldBegin\nAttributeBegin 3\nAttributeEnd\nWorldEnd\n",
-        &["E0001"],
+        &["E0048"],
     );
     check(
         "WorldBegin\nMotionBegin [0 1\nMotionEnd\nWorldEnd\n",
-        &["E0001"],
+        &["E0042"],
     );
 }
 

@@ -117,7 +117,7 @@ fn errors_name_file_line_and_column_and_write_nothing() {
     assert_eq!(o.status.code(), Some(1));
     let e = text(&o.stderr);
     assert!(
-        e.contains("<stdin>:3:1: error[E0001]: Sphere expects 4 numbers"),
+        e.contains("<stdin>:3:1: error[E0040]: Sphere expects 4 numbers"),
         "{e}"
     );
     assert!(!out.exists());
