@@ -13,7 +13,7 @@ fn example_input(text: &str) -> (Vec<u8>, bool) {
     let mut out = Vec::new();
     let mut rest = text;
     while let Some(at) = rest.find('<') {
-        out.extend_from_slice(rest[..at].as_bytes());
+        out.extend_from_slice(&rest.as_bytes()[..at]);
         rest = &rest[at..];
         if let Some(after) = rest.strip_prefix("<read error>") {
             assert!(after.is_empty(), "{text}: <read error> ends an example");
