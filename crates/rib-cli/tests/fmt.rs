@@ -159,7 +159,7 @@ fn write_leaves_the_original_intact_on_a_parse_error() {
     let err = text(&out.stderr);
     // Reported as `rib lint` reports it: the code, the message, the file and place over the source line.
     assert!(
-        err.contains("E0001") && err.contains("× Sphere expects 4 numbers"),
+        err.contains("E0040") && err.contains("× Sphere expects 4 numbers"),
         "{err}"
     );
     assert!(err.contains("bad.rib:2:1]"), "{err}");

@@ -11,4 +11,4 @@ pub mod parser;
 
 pub use parser::{parse_bytes, Parser};
 // The stream vocabulary lives in rib-ast; re-exported for the parser's users.
-pub use rib_ast::{ErrorKind, Item, ParseError, Severity};
+pub use rib_ast::{ErrorKind, Found, Item, ParseError, Severity};
