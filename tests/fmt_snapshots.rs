@@ -42,6 +42,7 @@ fn args(file: &str) -> Args {
         tabs: false,
         width: 100,
         frames: None,
+        inline: Default::default(),
     }
 }
 

@@ -425,3 +425,41 @@ fn a_reader_that_goes_away_stops_fmt_quietly() {
     assert!(head.starts_with(b"Translate 0 0 0\n"));
     assert_eq!(text(&out.stderr), "", "no message for a closed pipe");
 }
+
+#[test]
+fn inline_reads_archives_in_place_of_their_read_archive() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    std::fs::write(
+        dir.path().join("sub/a.rib"),
+        "Sphere 1 -1 1 360\nReadArchive \"b.rib\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("sub/b.rib"), "Disk 0 1 360\n").unwrap();
+    let main = dir.path().join("main.rib");
+    std::fs::write(
+        &main,
+        "ArchiveBegin \"p\"\nCone 1 1 360\nArchiveEnd\nWorldBegin\nReadArchive \"sub/a.rib\"\n\
+         ReadArchive \"missing.rib\"\nReadArchive \"p\"\nWorldEnd\n",
+    )
+    .unwrap();
+    let out = rib(&["fmt", "--inline", s(&main)], b"");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    // The archives' requests (b.rib found beside a.rib, the inline archive replayed) stand where they were
+    // read; the archive that could not be read keeps its ReadArchive, with a warning.
+    assert_eq!(
+        text(&out.stdout),
+        "ArchiveBegin \"p\"\n  Cone 1 1 360\nArchiveEnd\nWorldBegin\n  Sphere 1 -1 1 360\n  Disk 0 1 360\n  \
+         ReadArchive \"missing.rib\"\n  Cone 1 1 360\nWorldEnd\n"
+    );
+    assert!(text(&out.stderr).contains("W0004"), "{}", text(&out.stderr));
+    // Without --inline the stream is formatted as it is.
+    let out = rib(&["fmt", s(&main)], b"");
+    assert_eq!(text(&out.stdout).matches("ReadArchive").count(), 3);
+    // json and stats read the same expansion.
+    let out = rib(&["stats", "--inline", "--json", s(&main)], b"");
+    let stats = text(&out.stdout);
+    assert!(stats.contains("\"primitives\":4"), "{stats}");
+    let out = rib(&["json", "--inline", s(&main)], b"");
+    assert_eq!(text(&out.stdout).matches("\"ReadArchive\"").count(), 1);
+}

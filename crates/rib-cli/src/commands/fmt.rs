@@ -2,6 +2,7 @@
 
 use crate::input::{self, Input};
 use crate::pipeline::{self, Out, Sink};
+use crate::sinks::{Inline, InlineArgs};
 use crate::ExitStatus;
 use rib_ast::{Item, Request, Span, Spanned};
 use rib_writer::blank::{blank_lines, BlankLines};
@@ -51,6 +52,8 @@ pub struct Args {
     /// include both ends).
     #[arg(long, value_name = "LIST", value_parser = FrameSet::parse)]
     pub frames: Option<FrameSet>,
+    #[command(flatten)]
+    pub inline: InlineArgs,
 }
 
 /// `--encoding`.
@@ -60,7 +63,21 @@ pub enum EncodingArg {
     Binary,
 }
 
+/// What to format besides how: the frames kept and the archives read in place.
+#[derive(Clone, Copy)]
+pub struct How<'a> {
+    pub frames: Option<&'a FrameSet>,
+    pub inline: &'a InlineArgs,
+}
+
 impl Args {
+    fn how(&self) -> How<'_> {
+        How {
+            frames: self.frames.as_ref(),
+            inline: &self.inline,
+        }
+    }
+
     /// The output format the flags ask for.
     pub fn format(&self) -> Format {
         Format {
@@ -100,12 +117,12 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     let mut status = ExitStatus::Clean;
     if args.check {
         for f in &files {
-            let s = check(f, &format, args.frames.as_ref(), out, err);
+            let s = check(f, &format, args.how(), out, err);
             status = status.max(s);
         }
     } else if args.write {
         for f in &files {
-            status = status.max(rewrite(f, &format, args.frames.as_ref(), err));
+            status = status.max(rewrite(f, &format, args.how(), err));
         }
     } else if let Some(o) = &args.output {
         let mut format = format;
@@ -116,25 +133,13 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         status = atomic(&target, err, |mut file, err| {
             let mut s = ExitStatus::Clean;
             for f in &files {
-                s = s.max(format_threaded(
-                    f,
-                    &mut file,
-                    &format,
-                    args.frames.as_ref(),
-                    err,
-                ));
+                s = s.max(format_threaded(f, &mut file, &format, args.how(), err));
             }
             Ok(s)
         });
     } else {
         for f in &files {
-            status = status.max(format_threaded(
-                f,
-                &mut *out,
-                &format,
-                args.frames.as_ref(),
-                err,
-            ));
+            status = status.max(format_threaded(f, &mut *out, &format, args.how(), err));
         }
     }
     status
@@ -168,7 +173,7 @@ fn format_threaded(
     path: &str,
     out: &mut dyn Write,
     format: &Format,
-    frames: Option<&FrameSet>,
+    how: How,
     err: &mut dyn Write,
 ) -> ExitStatus {
     let input = match input::open(path) {
@@ -181,17 +186,18 @@ fn format_threaded(
     if !threads_pay(format) {
         let mut w = RibWriter::new(&mut *out, format);
         let name = input.name.clone();
-        let status = format_input(input, &mut w, frames, err);
+        let status = format_input(input, &mut w, how, err);
         return match finish(w, &name, err) {
             Ok(_) => status,
             Err(s) => status.max(s),
         };
     }
     let (reader, blanks) = blank_lines(input.reader);
-    let mut items = input::stream(reader, &input.name, Default::default());
-    let mut sink = Formatter::new(ParallelWriter::new(out, format), Some(blanks), frames);
+    let mut items = input::stream(reader, &input.name, how.inline.options());
+    let writer = ParallelWriter::new(out, format);
+    let mut sink = Inline::new(Formatter::new(writer, Some(blanks), how.frames), how.inline);
     let status = pipeline::run_human(&mut items, &mut [&mut sink], err);
-    if let Err((span, e)) = sink.target.finish() {
+    if let Err((span, e)) = sink.inner.target.finish() {
         return status.max(write_failed(e, &input.name, span, err));
     }
     status
@@ -201,18 +207,18 @@ fn format_threaded(
 pub fn format_input<W: Write>(
     input: Input,
     w: &mut RibWriter<W>,
-    frames: Option<&FrameSet>,
+    how: How,
     err: &mut dyn Write,
 ) -> ExitStatus {
     // Blank lines matter only to ASCII output.
     if w.encoding() == Encoding::Ascii {
         let (reader, blanks) = blank_lines(input.reader);
-        let mut items = input::stream(reader, &input.name, Default::default());
-        let mut sink = Formatter::new(w, Some(blanks), frames);
+        let mut items = input::stream(reader, &input.name, how.inline.options());
+        let mut sink = Inline::new(Formatter::new(w, Some(blanks), how.frames), how.inline);
         pipeline::run_human(&mut items, &mut [&mut sink], err)
     } else {
-        let mut items = input::stream(input.reader, &input.name, Default::default());
-        let mut sink = Formatter::new(w, None, frames);
+        let mut items = input::stream(input.reader, &input.name, how.inline.options());
+        let mut sink = Inline::new(Formatter::new(w, None, how.frames), how.inline);
         pipeline::run_human(&mut items, &mut [&mut sink], err)
     }
 }
@@ -287,7 +293,8 @@ impl<T: Target> Formatter<T> {
 
     /// Whether `r` is to be written (and the blank line before it, if any).
     fn wanted(&mut self, r: &Spanned<Request>) -> bool {
-        let blank = self.blanks.as_mut().is_some_and(|b| b.before(r.span));
+        // Blank lines are the top file's (an archive read in place has offsets of its own).
+        let blank = r.span.file == 0 && self.blanks.as_mut().is_some_and(|b| b.before(r.span));
         if self.failed || self.filter.as_mut().is_some_and(|f| !f.keep(&r.value)) {
             return false;
         }
@@ -406,12 +413,7 @@ fn is_gzip(path: &Path) -> bool {
 
 /// `--write`: formats `path` into a temporary file next to it and renames that over it, unless it is
 /// already formatted.
-fn rewrite(
-    path: &str,
-    format: &Format,
-    frames: Option<&FrameSet>,
-    err: &mut dyn Write,
-) -> ExitStatus {
+fn rewrite(path: &str, format: &Format, how: How, err: &mut dyn Write) -> ExitStatus {
     // Write next to the file itself, not next to a symbolic link to it.
     let target = std::fs::canonicalize(path).unwrap_or_else(|_| PathBuf::from(path));
     let mut format = *format;
@@ -433,7 +435,7 @@ fn rewrite(
             file: RibWriter::new(file, &format),
             plain: RibWriter::new(CompareWriter(cmp.clone()), &plain),
         };
-        let s = format_both(inp, &mut out, frames, err);
+        let s = format_both(inp, &mut out, how, err);
         let file = finish(out.file, path, err)?;
         drop(file);
         let _ = out.plain.finish();
@@ -457,12 +459,12 @@ struct Both<A: Write, B: Write> {
 fn format_both<A: Write, B: Write>(
     input: Input,
     w: &mut Both<A, B>,
-    frames: Option<&FrameSet>,
+    how: How,
     err: &mut dyn Write,
 ) -> ExitStatus {
     let (reader, blanks) = blank_lines(input.reader);
-    let mut items = input::stream(reader, &input.name, Default::default());
-    let mut sink = Formatter::new(w, Some(blanks), frames);
+    let mut items = input::stream(reader, &input.name, how.inline.options());
+    let mut sink = Inline::new(Formatter::new(w, Some(blanks), how.frames), how.inline);
     pipeline::run_human(&mut items, &mut [&mut sink], err)
 }
 
@@ -523,7 +525,7 @@ fn open_compared(
 fn check(
     path: &str,
     format: &Format,
-    frames: Option<&FrameSet>,
+    how: How,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> ExitStatus {
@@ -537,7 +539,7 @@ fn check(
         ..*format
     };
     let mut w = RibWriter::new(CompareWriter(cmp.clone()), &plain);
-    let status = format_input(inp, &mut w, frames, err);
+    let status = format_input(inp, &mut w, how, err);
     let _ = w.finish();
     if status != ExitStatus::Clean {
         return status;

@@ -1,6 +1,7 @@
 use crate::input::{self, Input};
 use crate::json::push_request;
 use crate::pipeline::{self, Out, Sink};
+use crate::sinks::{Inline, InlineArgs};
 use crate::ExitStatus;
 use rib_ast::Item;
 use std::io::{self, Write};
@@ -11,11 +12,14 @@ pub struct Args {
     /// RIB files to read; `-` reads standard input.
     #[arg(required = true, value_name = "FILE")]
     pub files: Vec<String>,
+    #[command(flatten)]
+    pub inline: InlineArgs,
 }
 
 /// `rib json` as the command line gives it.
 pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
-    run_inputs(args.files.iter().map(|f| crate::input::open(f)), out, err)
+    let inputs = args.files.iter().map(|f| crate::input::open(f));
+    print_inputs(inputs, &args.inline, out, err)
 }
 
 /// `rib json`: the typed stream of each input as NDJSON on `out`; diagnostics on `err`.
@@ -24,16 +28,28 @@ pub fn run_inputs(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> ExitStatus {
+    print_inputs(inputs, &InlineArgs::default(), out, err)
+}
+
+fn print_inputs(
+    inputs: impl IntoIterator<Item = io::Result<Input>>,
+    inline: &InlineArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> ExitStatus {
     let mut status = ExitStatus::Clean;
     for inp in inputs {
         let Some(inp) = super::opened(inp, err, &mut status) else {
             continue;
         };
-        let mut items = input::stream(inp.reader, &inp.name, Default::default());
-        let mut sink = Ndjson {
-            out: &mut *out,
-            line: String::new(),
-        };
+        let mut items = input::stream(inp.reader, &inp.name, inline.options());
+        let mut sink = Inline::new(
+            Ndjson {
+                out: &mut *out,
+                line: String::new(),
+            },
+            inline,
+        );
         status = status.max(pipeline::run_human(&mut items, &mut [&mut sink], err));
         if status == ExitStatus::Trouble {
             return status;

@@ -1,6 +1,7 @@
 use crate::input::{self, Input};
 use crate::json::push_str;
 use crate::pipeline::{self, Out, Sink};
+use crate::sinks::{Inline, InlineArgs};
 use crate::ExitStatus;
 use rib_ast::{ArgRef, Item, Request, RequestId, REQUESTS};
 use std::collections::BTreeMap;
@@ -16,16 +17,14 @@ pub struct Args {
     /// Print one JSON array instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub inline: InlineArgs,
 }
 
 /// `rib stats` as the command line gives it.
 pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
-    run_inputs(
-        args.files.iter().map(|f| crate::input::open(f)),
-        args.json,
-        out,
-        err,
-    )
+    let inputs = args.files.iter().map(|f| crate::input::open(f));
+    count_inputs(inputs, args.json, &args.inline, out, err)
 }
 
 /// What `rib stats` counts for one input.
@@ -129,15 +128,27 @@ pub fn run_inputs(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> ExitStatus {
+    count_inputs(inputs, as_json, &InlineArgs::default(), out, err)
+}
+
+fn count_inputs(
+    inputs: impl IntoIterator<Item = io::Result<Input>>,
+    as_json: bool,
+    inline: &InlineArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> ExitStatus {
     let mut status = ExitStatus::Clean;
     let mut all = Vec::new();
     for inp in inputs {
         let Some(inp) = super::opened(inp, err, &mut status) else {
             continue;
         };
-        let mut st = Stats::new();
-        let mut items = input::stream(inp.reader, &inp.name, Default::default());
-        let ran = pipeline::run_human(&mut items, &mut [&mut st], err);
+        let st = Stats::new();
+        let mut items = input::stream(inp.reader, &inp.name, inline.options());
+        let mut sink = Inline::new(st, inline);
+        let ran = pipeline::run_human(&mut items, &mut [&mut sink], err);
+        let mut st = sink.inner;
         status = status.max(ran);
         st.bytes = items.offset();
         all.push((inp.name, st));
