@@ -73,6 +73,10 @@ pub struct Args {
     /// it each RunProgram is skipped with one warning.
     #[arg(long)]
     pub allow_procedurals: bool,
+    /// A folder to look for ReadArchive and DelayedReadArchive files in, after the including file's folder,
+    /// the top file's and the file's `Option "searchpath" "archive"` (may be given more than once).
+    #[arg(long, value_name = "DIR")]
+    pub archive_path: Vec<PathBuf>,
 }
 
 /// `rib render --sweep`: the table (or JSON) on standard output, the plot where asked.
@@ -241,6 +245,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     // The renderer still replays inline archives and expands procedurals itself.
     let input = rib_input::Options {
         archives: true,
+        archive_path: args.archive_path.clone(),
         ..rib_input::Options::default()
     };
     let mut items = Stream::new(inp.reader, &inp.name, dir, input);
