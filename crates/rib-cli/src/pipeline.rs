@@ -323,3 +323,126 @@ pub fn status(ended: Ended, tally: &Tally, err: &mut dyn Write) -> crate::ExitSt
         Ended::Done | Ended::MaxErrors => ExitStatus::Clean,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Records what it is handed and how.
+    #[derive(Default)]
+    struct Record {
+        keeps: bool,
+        lent: usize,
+        given: usize,
+        finished: bool,
+        say: Option<Option<f64>>,
+        asked: usize,
+    }
+
+    impl Sink for Record {
+        fn item(&mut self, _: &Item, _: &mut Out) -> io::Result<()> {
+            self.lent += 1;
+            Ok(())
+        }
+        fn take(&mut self, _: Item, _: &mut Out) -> io::Result<()> {
+            self.given += 1;
+            Ok(())
+        }
+        fn keeps_items(&self) -> bool {
+            self.keeps
+        }
+        fn finish(&mut self, _: &mut Out) -> io::Result<()> {
+            self.finished = true;
+            Ok(())
+        }
+        fn expand(&mut self, _: &Procedural, _: Span) -> Option<Option<f64>> {
+            self.asked += 1;
+            self.say
+        }
+    }
+
+    fn stream(text: &str) -> Stream {
+        let options = rib_input::Options {
+            procedurals: true,
+            ..rib_input::Options::default()
+        };
+        Stream::from_bytes("<test>", text.as_bytes(), options)
+    }
+
+    fn run_quietly(items: &mut Stream, sinks: &mut [&mut dyn Sink]) -> (Ended, Tally) {
+        let mut report = Reporting {
+            reporter: Reporter::new(crate::report::Format::Human, false),
+            tally: Tally::default(),
+            repeats: Repeats::default(),
+            out: &mut io::sink(),
+            err: &mut io::sink(),
+        };
+        let ended = run(items, sinks, &mut report);
+        (ended, report.tally)
+    }
+
+    const TEXT: &str = "WorldBegin\nSphere 1 -1\nProcedural \"DynamicLoad\" [\"x.so\" \"\"] [-1 1 -1 1 -1 1]\nWorldEnd\n";
+
+    #[test]
+    fn the_last_sink_that_keeps_items_is_given_them_and_the_others_are_lent_them() {
+        let (mut first, mut last) = (
+            Record::default(),
+            Record {
+                keeps: true,
+                ..Record::default()
+            },
+        );
+        let (ended, tally) = run_quietly(&mut stream(TEXT), &mut [&mut first, &mut last]);
+        assert!(matches!(ended, Ended::Done));
+        // WorldBegin, the parse error, the Procedural, WorldEnd.
+        assert_eq!((first.lent, first.given), (4, 0));
+        assert_eq!((last.lent, last.given), (0, 4));
+        assert!(first.finished && last.finished);
+        // No sink reports parse errors: the pipeline did (one error).
+        assert_eq!(tally.errors, 1);
+    }
+
+    #[test]
+    fn the_first_sink_with_a_say_decides_a_procedural() {
+        let mut silent = Record::default();
+        let mut decides = Record {
+            say: Some(Some(10.0)),
+            ..Record::default()
+        };
+        let mut never_asked = Record {
+            say: Some(None),
+            ..Record::default()
+        };
+        let (_, tally) = run_quietly(
+            &mut stream(TEXT),
+            &mut [&mut silent, &mut decides, &mut never_asked],
+        );
+        assert_eq!((silent.asked, decides.asked, never_asked.asked), (1, 1, 0));
+        // Asked to expand a DynamicLoad, the input layer says it cannot (W0005).
+        assert_eq!(tally.warnings, 1);
+        // With no say at all, nothing is expanded and nothing is said.
+        let mut none = Record::default();
+        let (_, tally) = run_quietly(&mut stream(TEXT), &mut [&mut none]);
+        assert_eq!((none.asked, tally.warnings), (1, 0));
+    }
+
+    #[test]
+    fn max_errors_stops_reading() {
+        let text = "Sphere 1\nSphere 2\nSphere 3\nWorldBegin\n";
+        let mut sink = Record::default();
+        let mut report = Reporting {
+            reporter: Reporter::new(crate::report::Format::Human, false),
+            tally: Tally {
+                max_errors: Some(2),
+                ..Tally::default()
+            },
+            repeats: Repeats::default(),
+            out: &mut io::sink(),
+            err: &mut io::sink(),
+        };
+        let ended = run(&mut stream(text), &mut [&mut sink], &mut report);
+        assert!(matches!(ended, Ended::MaxErrors));
+        assert_eq!(report.tally.errors, 2);
+        assert!(!sink.finished, "the stream was not read to its end");
+    }
+}
