@@ -9,7 +9,7 @@
 //! Nothing is held but the item being handed on and the diagnostics it caused; a sink that keeps items
 //! (the threaded formatter's batches) is given them by value instead of a copy.
 
-use crate::report::Reporter;
+use crate::report::{Format, Reporter};
 use ri_validate::{Diagnostic, Severity};
 use rib_ast::{ExpandProcedural, Item, Procedural, Span};
 use rib_input::{ArchiveFile, Stream};
@@ -129,7 +129,34 @@ pub struct Reporting<'a> {
     pub err: &'a mut dyn Write,
 }
 
-impl Reporting<'_> {
+impl<'a> Reporting<'a> {
+    /// Human reports on `err` (colour on a terminal), for the commands whose output is not diagnostics.
+    pub fn human(err: &'a mut dyn Write) -> Self {
+        Reporting::new(
+            Format::Human,
+            crate::report::color_on_stderr(),
+            Tally::default(),
+            err,
+        )
+    }
+
+    /// Nothing printed: the tally alone.
+    pub fn quiet(tally: Tally) -> Reporting<'static> {
+        // `io::Sink` has no size: leaking one allocates nothing.
+        Reporting::new(Format::Human, false, tally, Box::leak(Box::new(io::sink())))
+    }
+
+    /// Human reports on `err`; JSON and SARIF go nowhere (use a `Reporting` of your own for those).
+    fn new(format: Format, color: bool, tally: Tally, err: &'a mut dyn Write) -> Self {
+        Reporting {
+            reporter: Reporter::new(format, color),
+            tally,
+            repeats: Repeats::default(),
+            out: Box::leak(Box::new(io::sink())),
+            err,
+        }
+    }
+
     /// Prints what the sinks said about one item; false when reading should stop (`--max-errors`).
     fn flush(&mut self, items: &Stream, said: &mut Out) -> io::Result<bool> {
         let files = items.files();
@@ -283,16 +310,7 @@ pub fn run_human(
     sinks: &mut [&mut dyn Sink],
     err: &mut dyn Write,
 ) -> crate::ExitStatus {
-    let mut report = Reporting {
-        reporter: Reporter::new(
-            crate::report::Format::Human,
-            crate::report::color_on_stderr(),
-        ),
-        tally: Tally::default(),
-        repeats: Repeats::default(),
-        out: &mut io::sink(),
-        err: &mut *err,
-    };
+    let mut report = Reporting::human(&mut *err);
     let ended = run(items, sinks, &mut report);
     let tally = report.tally;
     status(ended, &tally, err)
@@ -300,14 +318,7 @@ pub fn run_human(
 
 /// Runs `items` through `sinks` printing nothing (a second pass over an input already reported).
 pub fn run_quiet(items: &mut Stream, sinks: &mut [&mut dyn Sink]) -> Ended {
-    let mut report = Reporting {
-        reporter: Reporter::new(crate::report::Format::Human, false),
-        tally: Tally::default(),
-        repeats: Repeats::default(),
-        out: &mut io::sink(),
-        err: &mut io::sink(),
-    };
-    run(items, sinks, &mut report)
+    run(items, sinks, &mut Reporting::quiet(Tally::default()))
 }
 
 /// The exit status of a run: 2 when writing failed (said on `err`), 1 with errors, else 0.
@@ -370,13 +381,7 @@ mod tests {
     }
 
     fn run_quietly(items: &mut Stream, sinks: &mut [&mut dyn Sink]) -> (Ended, Tally) {
-        let mut report = Reporting {
-            reporter: Reporter::new(crate::report::Format::Human, false),
-            tally: Tally::default(),
-            repeats: Repeats::default(),
-            out: &mut io::sink(),
-            err: &mut io::sink(),
-        };
+        let mut report = Reporting::quiet(Tally::default());
         let ended = run(items, sinks, &mut report);
         (ended, report.tally)
     }
@@ -430,16 +435,10 @@ mod tests {
     fn max_errors_stops_reading() {
         let text = "Sphere 1\nSphere 2\nSphere 3\nWorldBegin\n";
         let mut sink = Record::default();
-        let mut report = Reporting {
-            reporter: Reporter::new(crate::report::Format::Human, false),
-            tally: Tally {
-                max_errors: Some(2),
-                ..Tally::default()
-            },
-            repeats: Repeats::default(),
-            out: &mut io::sink(),
-            err: &mut io::sink(),
-        };
+        let mut report = Reporting::quiet(Tally {
+            max_errors: Some(2),
+            ..Tally::default()
+        });
         let ended = run(&mut stream(text), &mut [&mut sink], &mut report);
         assert!(matches!(ended, Ended::MaxErrors));
         assert_eq!(report.tally.errors, 2);

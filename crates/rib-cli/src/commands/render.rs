@@ -2,8 +2,7 @@
 //! Display outputs (format by the name's extension; see `mini_render::film`).
 
 use crate::input;
-use crate::pipeline::{self, Out, Reporting, Sink, Tally};
-use crate::report::Reporter;
+use crate::pipeline::{self, Out, Reporting, Sink};
 use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
@@ -257,16 +256,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         since: Instant::now(),
         write_failed: false,
     };
-    let mut report = Reporting {
-        reporter: Reporter::new(
-            crate::report::Format::Human,
-            crate::report::color_on_stderr(),
-        ),
-        tally: Tally::default(),
-        repeats: Default::default(),
-        out: &mut std::io::sink(),
-        err: &mut *err,
-    };
+    let mut report = Reporting::human(&mut *err);
     let ended = pipeline::run(&mut items, &mut [&mut sink], &mut report);
     let mut status = pipeline::status(ended, &report.tally, err);
     if sink.write_failed {
