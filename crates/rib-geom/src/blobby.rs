@@ -23,7 +23,7 @@
 use std::collections::HashMap;
 
 use crate::error::invalid;
-use crate::{v3, GeomError, Result, TriMesh, V3};
+use crate::{v3, GeomError, Result, TriMesh, M4, V3};
 
 /// The largest `resolution` [`Blobby::polygonize`] uses (larger requests are clamped).
 pub const MAX_RESOLUTION: usize = 1024;
@@ -38,8 +38,6 @@ pub fn iso_radius() -> f64 {
 
 /// [`iso_radius`] as a constant (√(1 − 2^(−1/3))).
 pub const ISO_RADIUS: f64 = 0.454_202_018_947_406_47;
-
-type M4 = [[f64; 4]; 4];
 
 #[derive(Debug, Clone, PartialEq)]
 enum Instr {
@@ -89,44 +87,12 @@ fn matrix(floats: &[f64], at: usize, what: &'static str) -> Result<M4> {
             m[r][c] = s[4 * r + c];
         }
     }
-    Ok(m)
-}
-
-fn invert(m: &M4) -> Option<M4> {
-    let mut a = *m;
-    let mut inv = [[0.0; 4]; 4];
-    for (i, row) in inv.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    for col in 0..4 {
-        let piv = (col..4).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
-        if a[piv][col].abs() < 1e-300 || !a[piv][col].is_finite() {
-            return None;
-        }
-        a.swap(col, piv);
-        inv.swap(col, piv);
-        let d = a[col][col];
-        for c in 0..4 {
-            a[col][c] /= d;
-            inv[col][c] /= d;
-        }
-        for r in 0..4 {
-            if r != col {
-                let f = a[r][col];
-                if f != 0.0 {
-                    for c in 0..4 {
-                        a[r][c] -= f * a[col][c];
-                        inv[r][c] -= f * inv[col][c];
-                    }
-                }
-            }
-        }
-    }
-    Some(inv)
+    Ok(M4(m))
 }
 
 /// p · M for a row vector (x, y, z, 1), divided by the last coordinate.
 fn xform(m: &M4, p: V3) -> V3 {
+    let m = &m.0;
     let h = [p.x, p.y, p.z, 1.0];
     let mut o = [0.0; 4];
     for (c, oc) in o.iter_mut().enumerate() {
@@ -199,7 +165,7 @@ impl Blobby {
                     pc += 2;
                     leaves += 1;
                     let fwd = matrix(floats, f, "Blobby 1001 floats")?;
-                    let inv = invert(&fwd).ok_or_else(|| {
+                    let inv = fwd.inverse().ok_or_else(|| {
                         GeomError::Invalid(format!(
                             "Blobby: the ellipsoid at code[{at}] has a singular matrix"
                         ))
@@ -222,7 +188,7 @@ impl Blobby {
                         return invalid(format!("Blobby: the segment at code[{at}] needs finite end points and a positive radius"));
                     }
                     let fwd = matrix(floats, f + 7, "Blobby 1002 floats")?;
-                    let inv = invert(&fwd).ok_or_else(|| {
+                    let inv = fwd.inverse().ok_or_else(|| {
                         GeomError::Invalid(format!(
                             "Blobby: the segment at code[{at}] has a singular matrix"
                         ))

@@ -2,12 +2,14 @@
 //!
 //! One module per concept: [`nurbs`] (NuPatch and TrimCurve loops), [`subdiv`] (Catmull-Clark
 //! SubdivisionMesh with its tags), [`curves`] (Curves and their ribbons), [`points`] (Points as disks),
-//! [`blobby`] (Blobby fields and their polygonization) and [`teapot`] (the Newell teapot). Inputs are
+//! [`blobby`] (Blobby fields and their polygonization) and [`teapot`] (the Newell teapot), over the
+//! workspace's one vector ([`V3`]) and matrix ([`M4`]) types and one parametric [`Surface`] trait. Inputs are
 //! checked: bad input gives a [`GeomError`], never a panic.
 
 pub mod blobby;
 pub mod curves;
 mod error;
+mod matrix;
 pub mod nurbs;
 pub mod points;
 pub mod subdiv;
@@ -15,6 +17,7 @@ pub mod teapot;
 mod vec;
 
 pub use error::GeomError;
+pub use matrix::{sin_cos_deg, M4};
 pub use vec::{v3, V3};
 
 /// The result type of this crate.
@@ -111,12 +114,19 @@ pub fn bicubic_eval(m: &Basis, cp: &[V3; 16], u: f64, v: f64) -> V3 {
     p
 }
 
-/// A parametric surface over (u, v) in [0, 1]², the shape the renderer dices (the same contract as
-/// mini-render's `Shape`): implemented by [`nurbs::NuPatch`], [`BicubicPatch`] (the teapot's patches) and
-/// [`curves::Ribbon`].
+/// A parametric surface over (u, v) in [0, 1]², the shape the renderer splits and dices (it derives
+/// tangents and normals from positions): implemented here by [`nurbs::NuPatch`], [`BicubicPatch`] (the
+/// teapot's patches) and [`curves::Ribbon`], and by the renderer's quadrics, polygons and patch meshes.
 pub trait Surface: Send + Sync + std::fmt::Debug {
     /// The position at (u, v); u and v may lie slightly outside [0, 1] (finite differences).
     fn eval(&self, u: f64, v: f64) -> V3;
+}
+
+/// A shared surface is the surface (an object's primitive instanced many times, a patch under every key).
+impl<S: Surface + ?Sized> Surface for std::sync::Arc<S> {
+    fn eval(&self, u: f64, v: f64) -> V3 {
+        (**self).eval(u, v)
+    }
 }
 
 /// One bicubic patch: 16 control points (u fastest) under one basis in both directions.
