@@ -3,8 +3,8 @@
 
 #[path = "../crates/mini-render/tests/common/mod.rs"]
 mod common;
-use common::{corpus as scene, coverage, with};
-use mini_render::{render_bytes, Frame, Settings};
+use common::{corpus as scene, coverage, render_bytes, with};
+use mini_render::{Frame, Settings};
 
 /// Renders one frame and checks that no pixel holds NaN or Inf.
 #[track_caller]
@@ -182,7 +182,7 @@ fn degenerate_lights_and_roughness_0_give_finite_pixels() {
 
 #[test]
 fn a_skew_of_30_degrees_between_axes_45_degrees_apart_is_exactly_30() {
-    use mini_render::math::{v3, M4};
+    use mini_render::{v3, M4};
     // Skew 30 0 1 0 1 1 0 (RENDER-NOTES 4.5): y turns towards (1, 1, 0) by exactly 30 degrees.
     let m = M4::skew(30.0, v3(0.0, 1.0, 0.0), v3(1.0, 1.0, 0.0)).expect("a valid skew");
     let y = m.vector(v3(0.0, 1.0, 0.0)).normalize();

@@ -1,6 +1,11 @@
 //! Time per frame of a few scenes (measured, not asserted): `cargo bench -p mini-render`.
 
-use mini_render::{render_bytes, RunSettings, Settings};
+use mini_render::{render_items, Frame, RunSettings, Settings};
+
+/// The frames of a scene's bytes (parsed by rib-lexer).
+fn render_bytes(bytes: &[u8], settings: Settings) -> Result<Vec<Frame>, Vec<String>> {
+    render_items(rib_lexer::parse_bytes(bytes), settings)
+}
 
 fn main() {
     divan::main();

@@ -9,12 +9,11 @@
 //! the camera-space z of the nearest opaque surface (+∞ where none: transparent surfaces leave no depth, as
 //! with PRMan's z threshold) in TIFF (float gray) and EXR (channel Z); PNG cannot hold it.
 //! The one imager, "background" (RIB-FACTS §6.2), runs after exposure, as RISpec's pipeline orders it.
-//! Files are written beside their final name and renamed into place, so a failed write leaves no partial file.
+//! [`encode`] gives a file's bytes; the caller writes them.
 
 use crate::hider::hash01;
-use std::fs::File;
-use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::io::{self, Write};
+use std::path::Path;
 
 /// A rendered image: the crop window's pixels, colour premultiplied, before exposure.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,7 +56,7 @@ impl Default for Quantize {
 
 impl Quantize {
     /// One value; ξ in [−1, 1] comes from the pixel and channel (deterministic). Rounds by floor(x + 0.5).
-    pub fn apply(&self, v: f64, x: u32, y: u32, channel: u32) -> f64 {
+    pub(crate) fn apply(&self, v: f64, x: u32, y: u32, channel: u32) -> f64 {
         if self.one == 0.0 {
             return v;
         }
@@ -93,7 +92,7 @@ impl Default for Exposure {
 }
 
 impl Exposure {
-    pub fn apply(&self, c: f64) -> f64 {
+    pub(crate) fn apply(&self, c: f64) -> f64 {
         let v = self.gain * c;
         if self.gamma == 1.0 {
             v
@@ -192,7 +191,13 @@ impl Film {
     }
 
     /// Quantized channel values of every pixel (row-major, `nch` values a pixel), straight or premultiplied.
-    pub fn quantized(&self, img: &Image, ch: Channels, straight: bool, q: Quantize) -> Vec<f64> {
+    pub(crate) fn quantized(
+        &self,
+        img: &Image,
+        ch: Channels,
+        straight: bool,
+        q: Quantize,
+    ) -> Vec<f64> {
         let ex = self.exposed(img);
         let mut out = Vec::with_capacity(ex.len() * 4);
         for (i, p) in ex.iter().enumerate() {
@@ -215,44 +220,24 @@ impl Film {
     }
 }
 
-/// Writes `img` to `path` in `format` with `channels`; the file appears only when complete.
-pub fn write(
-    img: &Image,
-    film: &Film,
-    path: &Path,
-    format: Format,
-    ch: Channels,
-) -> io::Result<()> {
+/// The bytes of a `format` file of `img` with `channels` through `film` (exposure, imager, quantization):
+/// what a Display output holds. The caller writes them (atomically: `rib render` writes beside the final name
+/// and renames). An empty image (a crop window of no pixels) or channels the format cannot hold are an error.
+pub fn encode(img: &Image, film: &Film, format: Format, ch: Channels) -> io::Result<Vec<u8>> {
     if img.width == 0 || img.height == 0 {
         return Err(io::Error::new(
             io::ErrorKind::InvalidInput,
             "the image is empty (crop window)",
         ));
     }
-    let tmp = temp_beside(path);
-    let result = (|| {
-        let f = File::create(&tmp)?;
-        match format {
-            Format::Png => write_png(img, film, ch, BufWriter::new(f)),
-            Format::Tiff => write_tiff(img, film, ch, BufWriter::new(f)),
-            Format::Exr => write_exr(img, film, ch, BufWriter::new(f)),
-        }
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
+    // TIFF and EXR seek back to write their offsets: a buffer in memory, not a stream.
+    let mut out = io::Cursor::new(Vec::new());
+    match format {
+        Format::Png => write_png(img, film, ch, &mut out)?,
+        Format::Tiff => write_tiff(img, film, ch, &mut out)?,
+        Format::Exr => write_exr(img, film, ch, &mut out)?,
     }
-}
-
-fn temp_beside(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.partial", std::process::id()))
+    Ok(out.into_inner())
 }
 
 fn other(e: impl std::fmt::Display) -> io::Error {

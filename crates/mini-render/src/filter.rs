@@ -95,6 +95,7 @@ fn sinc(x: f64) -> f64 {
 impl Filter {
     /// The weight of a sample at offset (x, y) pixels from the pixel centre; 0 outside the support.
     /// Every filter here is separable: weight(x, y) = wx(x) · wy(y).
+    #[cfg(test)]
     pub fn weight(&self, x: f64, y: f64) -> f64 {
         self.wx(x) * self.wy(y)
     }

@@ -654,10 +654,6 @@ impl Hider {
     pub fn len(&self) -> usize {
         self.pos.len()
     }
-
-    pub fn is_empty(&self) -> bool {
-        self.pos.is_empty()
-    }
 }
 
 /// The edge function of the triangle `p` (grid vertices `v`) along (i → j) at `q`, evaluated from the lower

@@ -1,9 +1,12 @@
 //! A bucketed REYES-style micro-renderer for validated RIB streams (issue 6).
 //!
-//! Data flow: items from `rib_lexer::Parser` → [`ri_validate::Validator`] (errors stop rendering) →
-//! [`state::State`] (options, attributes, transforms, shaders, lights; declarations and color samples come
-//! from the validator) → at WorldEnd a [`state::Scene`] → [`render::render`] (split, bin, buckets in parallel:
-//! dice, shade, sample, filter) → an [`film::Image`] → [`film::write`] (exposure, quantize, PNG/TIFF/EXR).
+//! Data flow: items from the input layer (which has already followed archives and expanded procedurals,
+//! asking the renderer for each procedural's detail through [`rib_ast::ExpandProcedural`]) → the renderer's
+//! own [`ri_validate::Validator`] (errors stop rendering) → each request with its declarations resolved
+//! (`scene::vars::Declared`) → the graphics state (`state`: options, attributes, transforms, motion, shaders,
+//! lights) → at WorldEnd the scene contract (`scene::Scene`) → the frame renderer (`render`: split, bin,
+//! buckets in parallel: dice, shade, sample, filter) → a [`Frame`] with its [`film::Image`] →
+//! [`film::encode`] (exposure, quantize, PNG/TIFF/EXR bytes; the caller writes the file).
 //!
 //! Invariant: the image depends only on the scene, never on the bucket size or the thread count; memory
 //! beyond the scene description is bounded by a bucket.
@@ -42,43 +45,39 @@
 // Index loops over parallel per-vertex and per-sample arrays read more plainly than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-pub mod camera;
-pub mod dice;
+mod camera;
+mod dice;
 pub mod film;
-pub mod filter;
-pub mod hider;
-pub mod lights;
-pub mod math;
-pub mod primvars;
-pub mod render;
-pub mod shaders;
-pub mod shapes;
-pub mod state;
+mod filter;
+mod hider;
+mod lights;
+mod math;
+mod render;
+mod scene;
+mod shaders;
+mod shapes;
+mod state;
 
 pub use png;
 pub use render::{Progress, RunSettings, Stats};
-use ri_validate::{Diagnostic, Options, Validator};
-use rib_ast::Item;
-pub use state::{Display, Overrides, Warning};
+/// The workspace's vector and matrix types (rib-geom's), as the renderer uses them.
+pub use rib_geom::{v3, M4, V3};
+pub use scene::{Display, Overrides, Warning};
 
-/// How to render: command-line overrides, which frame, threads and buckets.
+use ri_validate::{Diagnostic, Options, Validator};
+use rib_ast::{Item, Procedural, Request, Span};
+use scene::vars::Declared;
+
+/// How to render: command-line overrides, which frame, threads and buckets, the sampling seed.
 #[derive(Clone, Debug, Default)]
 pub struct Settings {
     pub overrides: Overrides,
     /// Render only the frame with this number (FrameBegin's, or the ordinal of a world block without one).
     pub frame: Option<i32>,
     pub run: RunSettings,
-    /// The items come through `rib_lexer::Expander`, which follows ReadArchive in place (the validator is
-    /// told so); without it a ReadArchive is one warning and its archive is not read.
-    pub follow_archives: bool,
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
     /// (`rib render --sweep` renders its second reference so, to estimate the reference's own noise).
     pub seed: u64,
-    /// Procedural "RunProgram" may run its program (`rib render --allow-procedurals`); without it each is
-    /// skipped with one warning that says how to allow it.
-    pub allow_procedurals: bool,
-    /// Folders a DelayedReadArchive's file is looked for in (the top file's first), before the name as given.
-    pub archive_dirs: Vec<std::path::PathBuf>,
 }
 
 /// A rendered frame and where it goes.
@@ -101,45 +100,32 @@ pub enum Event {
     Frame(Box<Frame>),
 }
 
-/// The streaming renderer: feed it the parser's items.
+/// The streaming renderer: feed it the input layer's items, then `finish`.
 pub struct Renderer {
     validator: Validator,
     state: state::State,
     settings: Settings,
     diags: Vec<Diagnostic>,
     errors: bool,
-    /// RunProgram's programs, started once per command.
-    programs: rib_lexer::procedural::Programs,
-    /// Nesting of procedural expansions and inline-archive replays (capped at MAX_EXPANSION_DEPTH).
-    depth: usize,
-    /// Inline archives (ArchiveBegin "name" … ArchiveEnd): their items, replayed by ReadArchive "name".
-    inline: std::collections::HashMap<Vec<u8>, std::sync::Arc<Vec<Item>>>,
-    /// The inline archive being recorded: its name, items so far and the ArchiveBegin blocks open inside it.
-    recording: Option<(Vec<u8>, Vec<Item>, u32)>,
+    /// The ArchiveBegin blocks open: an inline archive's definition is validated, not drawn (the input layer
+    /// hands its requests on again after each ReadArchive of it).
+    archive_depth: u32,
 }
-
-/// Procedural expansions and inline-archive replays nested deeper than this are skipped with a warning.
-const MAX_EXPANSION_DEPTH: usize = 16;
 
 impl Renderer {
     pub fn new(settings: Settings) -> Renderer {
         Renderer {
+            // The input layer follows ReadArchive in place; an archive it could not read comes as an
+            // `ErrorKind::ArchiveNotRead` item.
             validator: Validator::new(Options {
-                follow_archives: settings.follow_archives,
+                follow_archives: true,
                 ..Options::default()
             }),
-            state: state::State::new(
-                settings.overrides.clone(),
-                settings.frame,
-                settings.follow_archives,
-            ),
+            state: state::State::new(settings.overrides.clone(), settings.frame),
             settings,
             diags: Vec::new(),
             errors: false,
-            programs: rib_lexer::procedural::Programs::new(),
-            depth: 0,
-            inline: std::collections::HashMap::new(),
-            recording: None,
+            archive_depth: 0,
         }
     }
 
@@ -148,63 +134,44 @@ impl Renderer {
         self.errors
     }
 
+    /// One item of the stream; what it gives (diagnostics, warnings, a finished frame) is appended to `out`.
     pub fn item(&mut self, item: &Item, out: &mut Vec<Event>) {
-        // Inline archives (ArchiveBegin/ArchiveEnd) are recorded, not drawn; the validator sees them as
-        // recorded requests.
-        if let Some(rec) = self.recording.as_mut() {
-            match item.as_ref().map(|r| &r.value) {
-                Ok(rib_ast::Request::ArchiveBegin(_)) => rec.2 += 1,
-                Ok(rib_ast::Request::ArchiveEnd(_)) if rec.2 == 0 => {
-                    let (name, items, _) = self.recording.take().expect("recording");
-                    self.inline.insert(name, std::sync::Arc::new(items));
-                    self.validator.item(item, &mut self.diags);
-                    self.flush(out);
-                    return;
-                }
-                Ok(rib_ast::Request::ArchiveEnd(_)) => rec.2 -= 1,
-                _ => {}
-            }
-            rec.1.push(item.clone());
-            self.validator.item(item, &mut self.diags);
-            self.flush(out);
-            return;
-        }
         self.validator.item(item, &mut self.diags);
         self.flush(out);
+        let Ok(r) = item else { return };
+        // An inline archive's definition (ArchiveBegin … ArchiveEnd, nested ones counted) is not drawn.
+        match &r.value {
+            Request::ArchiveBegin(_) => {
+                self.archive_depth += 1;
+                return;
+            }
+            Request::ArchiveEnd(_) if self.archive_depth > 0 => {
+                self.archive_depth -= 1;
+                return;
+            }
+            _ if self.archive_depth > 0 => return,
+            _ => {}
+        }
         if self.errors {
             return;
         }
-        let Ok(r) = item else { return };
-        match &r.value {
-            rib_ast::Request::ArchiveBegin(a) => {
-                self.recording = Some((a.name.as_bytes().to_vec(), Vec::new(), 0));
-                return;
-            }
-            rib_ast::Request::ReadArchive(a) => {
-                if let Some(items) = self.inline.get(a.filename.as_bytes()).cloned() {
-                    self.nested(r.span, out, |me, out| {
-                        for it in items.iter() {
-                            me.item(it, out);
-                        }
-                    });
-                    return;
-                }
-            }
-            _ => {}
-        }
-        let scene = self.state.request(&r.value, r.span, &self.validator);
+        // The validator's knowledge the scene needs, looked up once here.
+        let v = &self.validator;
+        let declared = Declared::new(
+            r.value.params(),
+            |p| v.declaration(p),
+            v.color_samples(),
+            v.basis_steps(),
+        );
+        let scene = self.state.request(&r.value, r.span, &declared);
         self.flush_warnings(out);
-        let expansions: Vec<state::more::Expansion> = self.state.expansions.drain(..).collect();
-        for e in expansions {
-            self.expand(e, out);
-        }
         if let Some(mut scene) = scene {
             scene.options.seed = self.settings.seed;
             let (image, stats) = render::render(&scene, &self.settings.run);
             if stats.eye_dropped > 0 {
                 self.state.warn(
                     "eyesplits",
-                    rib_ast::Span::default(),
+                    Span::default(),
                     format!(
                         "{} pieces crossing the eye plane were dropped after {} eye splits",
                         stats.eye_dropped, scene.options.eyesplits
@@ -214,7 +181,7 @@ impl Renderer {
             if stats.depth_capped > 0 {
                 self.state.warn(
                     "split depth",
-                    rib_ast::Span::default(),
+                    Span::default(),
                     format!(
                         "{} pieces reached the split-depth cap and were diced coarsely",
                         stats.depth_capped
@@ -232,118 +199,16 @@ impl Renderer {
         }
     }
 
-    /// Runs `f` one expansion level deeper, unless that passes MAX_EXPANSION_DEPTH (one warning).
-    fn nested(
-        &mut self,
-        span: rib_ast::Span,
-        out: &mut Vec<Event>,
-        f: impl FnOnce(&mut Renderer, &mut Vec<Event>),
-    ) {
-        if self.depth >= MAX_EXPANSION_DEPTH {
-            self.state.warn(
-                "expansion depth",
-                span,
-                format!("procedurals and inline archives nested more than {MAX_EXPANSION_DEPTH} deep: skipped"),
-            );
-            self.flush_warnings(out);
-            return;
-        }
-        self.depth += 1;
-        f(self, out);
-        self.depth -= 1;
-    }
-
-    /// One procedural, in place (RIB-FACTS §3 Procedural notes).
-    fn expand(&mut self, e: state::more::Expansion, out: &mut Vec<Event>) {
-        use state::more::Expansion;
-        match e {
-            Expansion::Archive { file, span } => {
-                // The input layer's search order: the top file's folder (archive_dirs), then the current one.
-                let mut dirs: Vec<&std::path::Path> = self
-                    .settings
-                    .archive_dirs
-                    .iter()
-                    .map(|d| d.as_path())
-                    .collect();
-                dirs.push(std::path::Path::new("."));
-                let found = rib_lexer::archive::candidates(std::path::Path::new(&file), &dirs)
-                    .into_iter()
-                    .find(|p| p.is_file());
-                let Some(found) = found else {
-                    self.state.warn(
-                        &format!("DelayedReadArchive {file}"),
-                        span,
-                        format!("Procedural \"DelayedReadArchive\" \"{file}\": archive not found: skipped"),
-                    );
-                    self.flush_warnings(out);
-                    return;
-                };
-                let source = match rib_lexer::Source::open(&found) {
-                    Ok(s) => s,
-                    Err(e) => {
-                        self.state.warn(
-                            &format!("DelayedReadArchive {file}"),
-                            span,
-                            format!("Procedural \"DelayedReadArchive\" \"{file}\": {e}: skipped"),
-                        );
-                        self.flush_warnings(out);
-                        return;
-                    }
-                };
-                let dir = found.parent().map(|d| d.to_path_buf()).unwrap_or_default();
-                let extra = self.settings.archive_dirs.clone();
-                let name = found.display().to_string();
-                self.nested(span, out, move |me, out| {
-                    let items =
-                        rib_lexer::Expander::new(rib_lexer::Parser::new(source), &name, dir, extra);
-                    for it in items {
-                        me.item(&it, out);
-                    }
-                });
-            }
-            Expansion::Program {
-                command,
-                data,
-                detail,
-                span,
-            } => {
-                if !self.settings.allow_procedurals {
-                    self.state.warn(
-                        "RunProgram not allowed",
-                        span,
-                        format!("Procedural \"RunProgram\" \"{command}\" is not run: pass --allow-procedurals to run programs a file names"),
-                    );
-                    self.flush_warnings(out);
-                    return;
-                }
-                match self.programs.expand(&command, &data, detail, span) {
-                    Ok(items) => self.nested(span, out, move |me, out| {
-                        for it in &items {
-                            me.item(it, out);
-                        }
-                    }),
-                    Err(e) => {
-                        self.state.warn(
-                            &format!("RunProgram {command}"),
-                            span,
-                            format!("Procedural \"RunProgram\": {e}: skipped"),
-                        );
-                        self.flush_warnings(out);
-                    }
-                }
-            }
-        }
+    /// The end of the stream (the validator's last diagnostics).
+    pub fn finish(&mut self, out: &mut Vec<Event>) {
+        self.validator.finish(&mut self.diags);
+        self.flush(out);
     }
 
     fn flush_warnings(&mut self, out: &mut Vec<Event>) {
         for w in self.state.warnings.drain(..) {
             out.push(Event::Warning(w));
         }
-    }
-
-    pub fn finish(&mut self, out: &mut Vec<Event>) {
-        self.validator.finish(&mut self.diags);
-        self.flush(out);
     }
 
     fn flush(&mut self, out: &mut Vec<Event>) {
@@ -356,11 +221,29 @@ impl Renderer {
     }
 }
 
-/// Renders a whole buffer: the frames, or the messages of the validator's errors (tests, small inputs).
-pub fn render_bytes(bytes: &[u8], settings: Settings) -> Result<Vec<Frame>, Vec<String>> {
+/// The renderer's answer to the input layer, just after it handed on a Procedural request: the area of the
+/// procedural's bound in raster pixels, or None to leave it unexpanded (after an error, inside an inline
+/// archive's definition, off screen, in a frame not rendered, inside ObjectBegin, or without the file or
+/// program it names). The input layer itself warns about procedurals it cannot expand (DynamicLoad, names it
+/// does not know, RunProgram not allowed).
+impl rib_ast::ExpandProcedural for Renderer {
+    fn detail(&mut self, p: &Procedural, _span: Span) -> Option<f64> {
+        if self.errors || self.archive_depth > 0 {
+            return None;
+        }
+        self.state.procedural_detail(p)
+    }
+}
+
+/// Renders a whole stream of items: the frames, or the messages of the validator's errors (tests, small
+/// inputs).
+pub fn render_items(
+    items: impl IntoIterator<Item = Item>,
+    settings: Settings,
+) -> Result<Vec<Frame>, Vec<String>> {
     let mut r = Renderer::new(settings);
     let mut events = Vec::new();
-    for item in rib_lexer::Parser::from_bytes(bytes) {
+    for item in items {
         r.item(&item, &mut events);
     }
     r.finish(&mut events);

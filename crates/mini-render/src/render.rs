@@ -8,8 +8,8 @@ use crate::dice::{self, Piece, SplitReport, EYE_EPSILON};
 use crate::film::Image;
 use crate::hider::{Blur, Hider, RasterGrid};
 use crate::lights::Light;
+use crate::scene::Scene;
 use crate::shaders::{self, Point};
-use crate::state::Scene;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -59,7 +59,7 @@ pub struct Stats {
     pub depth_capped: u32,
 }
 
-pub fn render(scene: &Scene, run: &RunSettings) -> (Image, Stats) {
+pub(crate) fn render(scene: &Scene, run: &RunSettings) -> (Image, Stats) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(run.threads.unwrap_or(0))
         .build()

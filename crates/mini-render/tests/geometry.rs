@@ -1,8 +1,9 @@
 //! Issue 8's primitives through the renderer, against analytic truth (scenes in corpus/render-*.rib).
 
 mod common;
+use common::render_bytes;
 use common::{corpus, coverage, with};
-use mini_render::{render_bytes, Event, Frame, Renderer, Settings};
+use mini_render::{Event, Frame, Renderer, Settings};
 
 /// One frame, and the renderer's warnings.
 fn render(src: &str) -> (Frame, Vec<String>) {

@@ -1,8 +1,8 @@
 //! Renders checked against analytic truth (scenes in corpus/render-*.rib, varied by replacing a line).
 
 mod common;
-use common::{corpus, with_line as with};
-use mini_render::{film, render_bytes, Frame, RunSettings, Settings};
+use common::{corpus, render_bytes, with_line as with, write_image};
+use mini_render::{film, Frame, RunSettings, Settings};
 use std::path::PathBuf;
 
 fn render(scene: &str) -> Frame {
@@ -129,7 +129,7 @@ fn exposure_and_quantize_are_exact_on_a_constant_plane_and_png_reads_back() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("plane.png");
     let ch = film::Channels::from_mode("rgba").unwrap();
-    film::write(&f.image, &f.film, &path, film::Format::Png, ch).unwrap();
+    write_image(&f.image, &f.film, &path, film::Format::Png, ch).unwrap();
     let dec = png::Decoder::new(std::fs::File::open(&path).unwrap());
     let mut reader = dec.read_info().unwrap();
     let mut buf = vec![0; reader.output_buffer_size()];
@@ -147,7 +147,7 @@ fn exposure_and_quantize_are_exact_on_a_constant_plane_and_png_reads_back() {
         "Quantize \"rgba\" 65535 0 65535 0",
     );
     let f16 = render(&s16);
-    film::write(&f16.image, &f16.film, &path, film::Format::Png, ch).unwrap();
+    write_image(&f16.image, &f16.film, &path, film::Format::Png, ch).unwrap();
     let mut r16 = png::Decoder::new(std::fs::File::open(&path).unwrap())
         .read_info()
         .unwrap();
@@ -630,7 +630,7 @@ fn tiff_is_premultiplied_png_straight_and_exr_float() {
     std::fs::create_dir_all(&dir).unwrap();
     let ch = film::Channels::from_mode("rgba").unwrap();
     let tif = dir.join("a.tif");
-    film::write(&f.image, &f.film, &tif, film::Format::Tiff, ch).unwrap();
+    write_image(&f.image, &f.film, &tif, film::Format::Tiff, ch).unwrap();
     let mut dec = tiff::decoder::Decoder::new(std::fs::File::open(&tif).unwrap()).unwrap();
     assert_eq!(dec.dimensions().unwrap(), (24, 16));
     let extra = dec.get_tag_u32(tiff::tags::Tag::ExtraSamples).unwrap();
@@ -640,7 +640,7 @@ fn tiff_is_premultiplied_png_straight_and_exr_float() {
         other => panic!("{:?}", std::mem::discriminant(&other)),
     }
     let png_path = dir.join("a.png");
-    film::write(&f.image, &f.film, &png_path, film::Format::Png, ch).unwrap();
+    write_image(&f.image, &f.film, &png_path, film::Format::Png, ch).unwrap();
     let mut r = png::Decoder::new(std::fs::File::open(&png_path).unwrap())
         .read_info()
         .unwrap();
@@ -649,7 +649,7 @@ fn tiff_is_premultiplied_png_straight_and_exr_float() {
     assert_eq!(&buf[..4], &[255, 128, 64, 128]);
     // Float TIFF with Quantize one = 0.
     let ff = render(&with(&s, "Quantize", "Quantize \"rgba\" 0 0 0 0"));
-    film::write(&ff.image, &ff.film, &tif, film::Format::Tiff, ch).unwrap();
+    write_image(&ff.image, &ff.film, &tif, film::Format::Tiff, ch).unwrap();
     let mut dec = tiff::decoder::Decoder::new(std::fs::File::open(&tif).unwrap()).unwrap();
     match dec.read_image().unwrap() {
         tiff::decoder::DecodingResult::F32(v) => assert_eq!(&v[..4], &[0.5, 0.25, 0.125, 0.5]),
@@ -657,7 +657,7 @@ fn tiff_is_premultiplied_png_straight_and_exr_float() {
     }
     let exr_path = dir.join("a.exr");
     let chz = film::Channels::from_mode("rgbaz").unwrap();
-    film::write(&f.image, &f.film, &exr_path, film::Format::Exr, chz).unwrap();
+    write_image(&f.image, &f.film, &exr_path, film::Format::Exr, chz).unwrap();
     let img = exr::prelude::read_all_flat_layers_from_file(&exr_path).unwrap();
     let layer = &img.layer_data[0];
     let get = |name: &str| {
@@ -676,7 +676,7 @@ fn tiff_is_premultiplied_png_straight_and_exr_float() {
     // Depth is that of the nearest opaque surface: none here (Os 0.5), 3 for the opaque plane.
     assert_eq!(get("Z"), f32::INFINITY);
     let opaque = render(&corpus("render-constant-plane.rib"));
-    film::write(
+    write_image(
         &opaque.image,
         &opaque.film,
         &exr_path,

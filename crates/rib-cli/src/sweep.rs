@@ -408,7 +408,6 @@ pub fn render_setting(
             shading_rate: Some(s.rate),
             ..Overrides::default()
         },
-        follow_archives: true,
         run: RunSettings {
             threads,
             ..RunSettings::default()
@@ -425,8 +424,9 @@ pub fn render_setting(
         dir.to_path_buf(),
         Vec::new(),
     );
+    let mut expanding = crate::commands::render::Expanding::new(Vec::new(), false);
     for item in parser {
-        r.item(&item, &mut events);
+        expanding.item(&mut r, &item, &mut events);
         if events.iter().any(|e| matches!(e, Event::Frame(_))) {
             break;
         }

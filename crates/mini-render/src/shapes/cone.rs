@@ -1,15 +1,25 @@
 //! Cone height radius thetamax (RENDER-NOTES §2.2).
-use super::{theta, Shape};
-use crate::math::{v3, V3};
+use crate::math::{theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Cone {
-    pub height: f64,
-    pub r: f64,
-    pub thetamax: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Cone {
+    height: f64,
+    r: f64,
+    thetamax: f64,
 }
 
-impl Shape for Cone {
+impl Cone {
+    pub(crate) fn new(height: f64, r: f64, thetamax: f64) -> Cone {
+        Cone {
+            height,
+            r,
+            thetamax,
+        }
+    }
+}
+
+impl Surface for Cone {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         let r = self.r * (1.0 - v);

@@ -1,16 +1,27 @@
 //! Cylinder radius zmin zmax thetamax (RENDER-NOTES §2.2; z = zmin + v(zmax − zmin), the PDF's erratum fixed).
-use super::{theta, Shape};
-use crate::math::{v3, V3};
+use crate::math::{theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Cylinder {
-    pub r: f64,
-    pub zmin: f64,
-    pub zmax: f64,
-    pub thetamax: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Cylinder {
+    r: f64,
+    zmin: f64,
+    zmax: f64,
+    thetamax: f64,
 }
 
-impl Shape for Cylinder {
+impl Cylinder {
+    pub(crate) fn new(r: f64, zmin: f64, zmax: f64, thetamax: f64) -> Cylinder {
+        Cylinder {
+            r,
+            zmin,
+            zmax,
+            thetamax,
+        }
+    }
+}
+
+impl Surface for Cylinder {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         v3(

@@ -1,15 +1,21 @@
 //! Hyperboloid point1 point2 thetamax (RENDER-NOTES §2.2): the line p1–p2 swept about z.
-use super::{theta, Shape};
-use crate::math::{v3, V3};
+use crate::math::{theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Hyperboloid {
-    pub p1: V3,
-    pub p2: V3,
-    pub thetamax: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Hyperboloid {
+    p1: V3,
+    p2: V3,
+    thetamax: f64,
 }
 
-impl Shape for Hyperboloid {
+impl Hyperboloid {
+    pub(crate) fn new(p1: V3, p2: V3, thetamax: f64) -> Hyperboloid {
+        Hyperboloid { p1, p2, thetamax }
+    }
+}
+
+impl Surface for Hyperboloid {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         let p = self.p1.lerp(self.p2, v);

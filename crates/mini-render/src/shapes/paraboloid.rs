@@ -1,16 +1,27 @@
 //! Paraboloid rmax zmin zmax thetamax (RENDER-NOTES §2.2): r = rmax·√(z/zmax).
-use super::{theta, Shape};
-use crate::math::{v3, V3};
+use crate::math::{theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Paraboloid {
-    pub rmax: f64,
-    pub zmin: f64,
-    pub zmax: f64,
-    pub thetamax: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Paraboloid {
+    rmax: f64,
+    zmin: f64,
+    zmax: f64,
+    thetamax: f64,
 }
 
-impl Shape for Paraboloid {
+impl Paraboloid {
+    pub(crate) fn new(rmax: f64, zmin: f64, zmax: f64, thetamax: f64) -> Paraboloid {
+        Paraboloid {
+            rmax,
+            zmin,
+            zmax,
+            thetamax,
+        }
+    }
+}
+
+impl Surface for Paraboloid {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         let z = self.zmin + v * (self.zmax - self.zmin);

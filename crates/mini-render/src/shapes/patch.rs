@@ -4,13 +4,13 @@
 //! sub-patches tile the domain, so splitting and stitching work across its patch boundaries. Pw control
 //! points are divided by w first (the patch is not rational).
 
-use super::Shape;
 use crate::math::{v3, V3};
+use rib_geom::Surface;
 
 /// A basis matrix (rows top to bottom, as RIB writes it).
-pub type Basis = [[f64; 4]; 4];
+pub(crate) type Basis = [[f64; 4]; 4];
 
-pub const BEZIER: Basis = [
+pub(crate) const BEZIER: Basis = [
     [-1.0, 3.0, -3.0, 1.0],
     [3.0, -6.0, 3.0, 0.0],
     [-3.0, 3.0, 0.0, 0.0],
@@ -18,7 +18,7 @@ pub const BEZIER: Basis = [
 ];
 
 /// A named basis and its step (RIB-FACTS §5.3); None for an unknown name.
-pub fn basis_named(name: &str) -> Option<Basis> {
+pub(crate) fn basis_named(name: &str) -> Option<Basis> {
     let s = 1.0 / 6.0;
     Some(match name {
         "bezier" => BEZIER,
@@ -60,7 +60,7 @@ fn weights(m: &Basis, t: f64) -> [f64; 4] {
 }
 
 /// Control points: homogeneous (x, y, z, w).
-pub type Hp = [f64; 4];
+pub(crate) type Hp = [f64; 4];
 
 fn dehomog(p: Hp) -> V3 {
     let w = if p[3] != 0.0 { p[3] } else { 1.0 };
@@ -68,21 +68,19 @@ fn dehomog(p: Hp) -> V3 {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
+pub(crate) enum Kind {
     Bilinear,
     Bicubic,
 }
 
 /// A patch mesh (a single Patch is a 1 × 1 mesh).
 #[derive(Debug)]
-pub struct Mesh {
+pub(crate) struct Mesh {
     pub kind: Kind,
     /// Control points, nu × nv, u fastest.
     pub pts: Vec<Hp>,
     pub nu: usize,
     pub nv: usize,
-    pub uwrap: bool,
-    pub vwrap: bool,
     pub ubasis: Basis,
     pub vbasis: Basis,
     pub ustep: usize,
@@ -122,7 +120,7 @@ impl Mesh {
     }
 }
 
-impl Shape for Mesh {
+impl Surface for Mesh {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (pu, s) = Mesh::local(u, self.npu);
         let (pv, t) = Mesh::local(v, self.npv);
@@ -157,16 +155,6 @@ impl Shape for Mesh {
             }
         }
         dehomog(r)
-    }
-}
-
-/// A mesh shared by the instances of an object (and cheap to hand to each primitive).
-#[derive(Debug)]
-pub struct Shared(pub std::sync::Arc<Mesh>);
-
-impl Shape for Shared {
-    fn eval(&self, u: f64, v: f64) -> V3 {
-        self.0.eval(u, v)
     }
 }
 

@@ -3,17 +3,17 @@
 //! each triangle is a bilinear patch with two coincident corners, (a, b, c, c). Triangles keep the polygon's
 //! vertex order, so the normal is the one RISpec gives a polygon: toward a viewer who sees it clockwise.
 
-use super::Shape;
 use crate::math::V3;
+use rib_geom::Surface;
 
 #[derive(Debug)]
-pub struct Triangle {
+pub(crate) struct Triangle {
     pub a: V3,
     pub b: V3,
     pub c: V3,
 }
 
-impl Shape for Triangle {
+impl Surface for Triangle {
     fn eval(&self, u: f64, v: f64) -> V3 {
         self.a.lerp(self.b, u).lerp(self.c, v)
     }
@@ -22,11 +22,11 @@ impl Shape for Triangle {
 /// A convex quadrilateral as one bilinear patch, corners (0,0), (1,0), (0,1), (1,1) = a, b, d, c of the
 /// polygon a b c d (same orientation as its triangles).
 #[derive(Debug)]
-pub struct Quad {
+pub(crate) struct Quad {
     pub p: [V3; 4],
 }
 
-impl Shape for Quad {
+impl Surface for Quad {
     fn eval(&self, u: f64, v: f64) -> V3 {
         self.p[0]
             .lerp(self.p[1], u)
@@ -35,7 +35,7 @@ impl Shape for Quad {
 }
 
 /// Whether a four-vertex loop is strictly convex in the plane of its Newell normal.
-pub fn convex_quad(p: &[V3]) -> bool {
+pub(crate) fn convex_quad(p: &[V3]) -> bool {
     if p.len() != 4 {
         return false;
     }
@@ -52,7 +52,7 @@ pub fn convex_quad(p: &[V3]) -> bool {
 }
 
 /// Newell's normal of a loop (robust for nonplanar loops and collinear leading vertices).
-pub fn newell(pts: &[V3]) -> V3 {
+pub(crate) fn newell(pts: &[V3]) -> V3 {
     let mut n = V3::default();
     for i in 0..pts.len() {
         let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
@@ -89,7 +89,7 @@ fn segments_cross(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
 
 /// Triangles (as indices into the concatenated loops) of an outer loop and its holes. Degenerate input
 /// gives fewer triangles, never a panic.
-pub fn triangulate(loops: &[Vec<V3>]) -> Vec<[usize; 3]> {
+pub(crate) fn triangulate(loops: &[Vec<V3>]) -> Vec<[usize; 3]> {
     let Some(outer) = loops.first() else {
         return Vec::new();
     };

@@ -1,9 +1,9 @@
 //! Sphere radius zmin zmax thetamax (RENDER-NOTES §2.2).
-use super::{theta, Shape};
-use crate::math::{v3, V3};
+use crate::math::{theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Sphere {
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Sphere {
     r: f64,
     phimin: f64,
     phimax: f64,
@@ -11,7 +11,7 @@ pub struct Sphere {
 }
 
 impl Sphere {
-    pub fn new(r: f64, zmin: f64, zmax: f64, thetamax: f64) -> Sphere {
+    pub(crate) fn new(r: f64, zmin: f64, zmax: f64, thetamax: f64) -> Sphere {
         // φ limits from the z limits, clamped to ±r (the Aqsis zmax bug: asin(>1) is NaN).
         let phi = |z: f64| {
             if r == 0.0 {
@@ -29,7 +29,7 @@ impl Sphere {
     }
 }
 
-impl Shape for Sphere {
+impl Surface for Sphere {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         let phi = self.phimin + v * (self.phimax - self.phimin);

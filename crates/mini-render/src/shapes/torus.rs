@@ -1,17 +1,29 @@
 //! Torus majorradius minorradius phimin phimax thetamax (RENDER-NOTES §2.2; angles in degrees).
-use super::{theta, Shape};
-use crate::math::{sin_cos_deg, v3, V3};
+use crate::math::{sin_cos_deg, theta, v3, V3};
+use rib_geom::Surface;
 
-#[derive(Debug)]
-pub struct Torus {
-    pub major: f64,
-    pub minor: f64,
-    pub phimin: f64,
-    pub phimax: f64,
-    pub thetamax: f64,
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Torus {
+    major: f64,
+    minor: f64,
+    phimin: f64,
+    phimax: f64,
+    thetamax: f64,
 }
 
-impl Shape for Torus {
+impl Torus {
+    pub(crate) fn new(major: f64, minor: f64, phimin: f64, phimax: f64, thetamax: f64) -> Torus {
+        Torus {
+            major,
+            minor,
+            phimin,
+            phimax,
+            thetamax,
+        }
+    }
+}
+
+impl Surface for Torus {
     fn eval(&self, u: f64, v: f64) -> V3 {
         let (st, ct) = theta(u, self.thetamax);
         let (sp, cp) = sin_cos_deg(self.phimin + v * (self.phimax - self.phimin));

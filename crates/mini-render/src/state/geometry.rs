@@ -1,19 +1,167 @@
-//! Primitives from requests: quadrics, polygons (triangulated or as bilinear quads) and patch meshes, with
-//! their primitive variables by class (RIB-FACTS §5.2), and object recording.
+//! Primitives from requests: quadrics (built by `crate::shapes::quadric`), polygons (triangulated or as
+//! bilinear quads) and patch meshes, with their primitive variables by class (RIB-FACTS §5.2), and objects
+//! (ObjectBegin recording, ObjectInstance).
 
-use super::{relative, to_rgb, Maker, State};
-use crate::dice::{Field, Primitive, VarField, Vars};
-use crate::math::V3;
-use crate::primvars::{At, Source};
-use crate::shapes::{self, patch};
-use ri_validate::Validator;
-use rib_ast::{Class, ParamList, Span};
+use super::{Object, State};
+use crate::math::{M4, V3};
+use crate::scene::prim::{Field, VarField, Vars};
+use crate::scene::vars::{to_rgb, At, Declared, PrimVar, Source};
+use crate::scene::Primitive;
+use crate::shapes::{self, patch, Maker};
+use rib_ast::{Class, Request, Span};
 use std::sync::Arc;
 
+/// `ctm · base⁻¹`, for an object recorded under `base`; the identity when `base` is singular.
+fn relative(ctm: &M4, base: &M4) -> M4 {
+    match base.inverse() {
+        Some(inv) => ctm.mul(&inv),
+        None => M4::IDENTITY,
+    }
+}
+
 impl State {
-    pub(super) fn source(&self, params: &ParamList, v: &Validator) -> Source {
+    /// A geometry request (quadrics, polygons, patches) or an object request; false for any other request.
+    pub(super) fn geometry(&mut self, r: &Request, span: Span, d: &Declared) -> bool {
+        if let Some(make) = shapes::quadric(r) {
+            self.quadric(d, make);
+            return true;
+        }
+        match r {
+            Request::ObjectBegin(x) => {
+                self.push(true);
+                self.recording = Some((x.handle.clone(), Object::default(), self.ctm));
+            }
+            Request::ObjectEnd(_) => {
+                if let Some((h, o, _)) = self.recording.take() {
+                    self.objects.insert(h, Arc::new(o));
+                }
+                self.pop();
+            }
+            Request::ObjectInstance(x) => {
+                if let Some(o) = self.objects.get(&x.handle).cloned() {
+                    if self.active {
+                        for (make, rel, attrs, vars) in &o.prims {
+                            let moving = attrs.moving_shading() || self.lit_by_moving(attrs);
+                            if moving && self.ctm_keys.is_none() {
+                                let xf = [(0.0, rel.mul(&self.ctm))];
+                                let shapes = [(0.0, make.clone())];
+                                self.push_prim(&shapes, &xf, attrs.clone(), vars.clone());
+                                continue;
+                            }
+                            if let Some(keys) = &self.ctm_keys {
+                                // An instance under a moving transformation moves with it.
+                                let xf: Vec<(f64, M4)> =
+                                    keys.iter().map(|(t, c)| (*t, rel.mul(c))).collect();
+                                let shapes = [(0.0, make.clone())];
+                                self.push_prim(&shapes, &xf, attrs.clone(), vars.clone());
+                                continue;
+                            }
+                            let m = rel.mul(&self.ctm);
+                            self.prims.push(Primitive::new(
+                                make(),
+                                Arc::new(m),
+                                attrs.clone(),
+                                vars.clone(),
+                            ));
+                        }
+                    }
+                }
+            }
+
+            Request::Polygon(_) => {
+                let src = self.source(d);
+                let n = src.p.len();
+                self.polygons(&src, vec![vec![(0..n).collect()]], span);
+            }
+            Request::GeneralPolygon(x) => {
+                let src = self.source(d);
+                let mut loops = Vec::new();
+                let mut k = 0;
+                for &n in &x.nvertices {
+                    let n = n.max(0) as usize;
+                    loops.push((k..k + n).collect());
+                    k += n;
+                }
+                self.polygons(&src, vec![loops], span);
+            }
+            Request::PointsPolygons(x) => {
+                let src = self.source(d);
+                let mut faces = Vec::new();
+                let mut k = 0;
+                for &n in &x.nvertices {
+                    let n = n.max(0) as usize;
+                    let idx = x
+                        .vertices
+                        .get(k..k + n)
+                        .unwrap_or(&[])
+                        .iter()
+                        .map(|&i| i.max(0) as usize)
+                        .collect();
+                    faces.push(vec![idx]);
+                    k += n;
+                }
+                self.polygons(&src, faces, span);
+            }
+            Request::PointsGeneralPolygons(x) => {
+                let src = self.source(d);
+                let mut faces = Vec::new();
+                let (mut l, mut k) = (0, 0);
+                for &nl in &x.nloops {
+                    let nl = nl.max(0) as usize;
+                    let mut loops = Vec::new();
+                    for &n in x.nvertices.get(l..l + nl).unwrap_or(&[]) {
+                        let n = n.max(0) as usize;
+                        loops.push(
+                            x.vertices
+                                .get(k..k + n)
+                                .unwrap_or(&[])
+                                .iter()
+                                .map(|&i| i.max(0) as usize)
+                                .collect(),
+                        );
+                        k += n;
+                    }
+                    l += nl;
+                    faces.push(loops);
+                }
+                self.polygons(&src, faces, span);
+            }
+            Request::Patch(x) => {
+                let src = self.source(d);
+                let bilinear = x.type_.as_bytes() == b"bilinear";
+                let (kind, n) = if bilinear {
+                    (patch::Kind::Bilinear, 2)
+                } else {
+                    (patch::Kind::Bicubic, 4)
+                };
+                self.mesh(&src, kind, (n, false), (n, false), d, span);
+            }
+            Request::PatchMesh(x) => {
+                let src = self.source(d);
+                let kind = if x.type_.as_bytes() == b"bilinear" {
+                    patch::Kind::Bilinear
+                } else {
+                    patch::Kind::Bicubic
+                };
+                let nu = x.nu.max(0) as usize;
+                let nv = x.nv.max(0) as usize;
+                let uw = x.uwrap.as_bytes() == b"periodic";
+                let vw = x.vwrap.as_bytes() == b"periodic";
+                self.mesh(&src, kind, (nu, uw), (nv, vw), d, span);
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    /// The primitive variables among `vars`.
+    pub(super) fn source_of(&self, vars: &[PrimVar]) -> Source {
         let nrgb = self.nrgb();
-        Source::new(params, v, &|c: &[f32]| to_rgb(c, nrgb))
+        Source::new(vars, &|c: &[f32]| to_rgb(c, nrgb))
+    }
+
+    pub(super) fn source(&self, d: &Declared) -> Source {
+        self.source_of(&d.vars)
     }
 
     /// Primitive variables of a quadric: varying and vertex values at its four parametric corners.
@@ -23,7 +171,7 @@ impl State {
             vertex: if vertex_class { vertex_of_corner[k] } else { k },
             corner: k,
         };
-        let field = |var: &Option<crate::primvars::Var<3>>| {
+        let field = |var: &Option<crate::scene::vars::Var<3>>| {
             let var = var.as_ref()?;
             let vc = var.class == Class::Vertex;
             Some(Field::corners([
@@ -80,7 +228,7 @@ impl State {
                     vertex: flat[k].0,
                     corner: flat[k].1,
                 });
-                let field = |var: &Option<crate::primvars::Var<3>>| {
+                let field = |var: &Option<crate::scene::vars::Var<3>>| {
                     let var = var.as_ref()?;
                     Some(Field::corners([
                         var.get(at[0])?,
@@ -110,7 +258,7 @@ impl State {
                     corner: flat[k].1,
                 });
                 let (a, b, c) = (all[t[0]], all[t[1]], all[t[2]]);
-                let field = |var: &Option<crate::primvars::Var<3>>| {
+                let field = |var: &Option<crate::scene::vars::Var<3>>| {
                     let var = var.as_ref()?;
                     let (x, y, z) = (var.get(at[0])?, var.get(at[1])?, var.get(at[2])?);
                     Some(Field::corners([x, y, z, z]))
@@ -139,7 +287,7 @@ impl State {
         kind: patch::Kind,
         (nu, uwrap): (usize, bool),
         (nv, vwrap): (usize, bool),
-        v: &Validator,
+        d: &Declared,
         span: Span,
     ) {
         if !self.active {
@@ -153,7 +301,7 @@ impl State {
         let (us, vs) = match kind {
             patch::Kind::Bilinear => (1, 1),
             patch::Kind::Bicubic => {
-                let (u, w) = v.basis_steps().unwrap_or((3, 3));
+                let (u, w) = d.basis_steps.unwrap_or((3, 3));
                 (u as usize, w as usize)
             }
         };
@@ -182,34 +330,33 @@ impl State {
         let wrap = (uwrap, vwrap);
         let [ubasis, vbasis] = *self.attrs.basis;
         // Vertex-class values of a bicubic mesh go through its basis, like P.
-        let through = |var: &Option<crate::primvars::Var<3>>| -> Option<Option<Box<VarField<3>>>> {
-            let var = var.as_ref()?;
-            if !(kind == patch::Kind::Bicubic && var.class == Class::Vertex) {
-                return None;
-            }
-            let pts = var
-                .values
-                .get(..nu * nv)?
-                .iter()
-                .map(|c| [c[0], c[1], c[2], 1.0])
-                .collect();
-            let m = patch::Mesh {
-                kind,
-                pts,
-                nu,
-                nv,
-                uwrap,
-                vwrap,
-                ubasis,
-                vbasis,
-                ustep: us,
-                vstep: vs,
-                npu,
-                npv,
+        let through =
+            |var: &Option<crate::scene::vars::Var<3>>| -> Option<Option<Box<VarField<3>>>> {
+                let var = var.as_ref()?;
+                if !(kind == patch::Kind::Bicubic && var.class == Class::Vertex) {
+                    return None;
+                }
+                let pts = var
+                    .values
+                    .get(..nu * nv)?
+                    .iter()
+                    .map(|c| [c[0], c[1], c[2], 1.0])
+                    .collect();
+                let m = patch::Mesh {
+                    kind,
+                    pts,
+                    nu,
+                    nv,
+                    ubasis,
+                    vbasis,
+                    ustep: us,
+                    vstep: vs,
+                    npu,
+                    npv,
+                };
+                Some(Some(Box::new(VarField::Basis(Arc::new(m)))))
             };
-            Some(Some(Box::new(VarField::Basis(Arc::new(m)))))
-        };
-        let var3 = |var: &Option<crate::primvars::Var<3>>| {
+        let var3 = |var: &Option<crate::scene::vars::Var<3>>| {
             through(var).unwrap_or_else(|| mesh_field(var, &lat, wrap).map(VarField::boxed))
         };
         let vars = Vars {
@@ -242,8 +389,6 @@ impl State {
             pts,
             nu,
             nv,
-            uwrap,
-            vwrap,
             ubasis,
             vbasis,
             ustep: us,
@@ -251,24 +396,16 @@ impl State {
             npu,
             npv,
         });
-        self.add(
-            Arc::new(move || Box::new(patch::Shared(mesh.clone()))),
-            vars,
-        );
+        self.add(Arc::new(move || Box::new(mesh.clone())), vars);
     }
 
-    pub(super) fn quadric(
-        &mut self,
-        params: &ParamList,
-        v: &Validator,
-        make: impl Fn() -> Box<dyn shapes::Shape> + Send + Sync + 'static,
-    ) {
+    pub(super) fn quadric(&mut self, d: &Declared, make: Maker) {
         if !self.active {
             return;
         }
-        let src = self.source(params, v);
+        let src = self.source(d);
         let vars = self.corner_vars(&src, [0, 1, 2, 3]);
-        self.add(Arc::new(make), vars);
+        self.add(make, vars);
     }
 
     pub(super) fn add(&mut self, make: Maker, vars: Vars) {
@@ -320,7 +457,7 @@ impl State {
 /// A mesh variable as a field over the domain: constant and uniform classes as one value; others on their
 /// lattice, with the first row or column repeated after the last across a periodic wrap.
 fn mesh_field<const K: usize>(
-    var: &Option<crate::primvars::Var<K>>,
+    var: &Option<crate::scene::vars::Var<K>>,
     lat: &dyn Fn(Class) -> (usize, usize),
     (uw, vw): (bool, bool),
 ) -> Option<Field<K>> {

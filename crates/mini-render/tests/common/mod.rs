@@ -1,9 +1,26 @@
 //! Helpers of the render tests (also included by the workspace's tests/hard_cases.rs): scenes from `corpus/`,
-//! varied by replacing text outside comments, and coverage of a frame.
+//! varied by replacing text outside comments, rendered from their bytes, and coverage of a frame.
 #![allow(dead_code)]
 
-use mini_render::Frame;
+use mini_render::{film, render_items, Event, Frame, Renderer, Settings};
 use std::path::Path;
+
+/// Renders a whole buffer (parsed by rib-lexer, no archives or procedurals followed): the frames, or the
+/// messages of the validator's errors.
+pub fn render_bytes(bytes: &[u8], settings: Settings) -> Result<Vec<Frame>, Vec<String>> {
+    render_items(rib_lexer::parse_bytes(bytes), settings)
+}
+
+/// Writes an image file as a Display output would hold it.
+pub fn write_image(
+    img: &film::Image,
+    film: &film::Film,
+    path: &Path,
+    format: film::Format,
+    ch: film::Channels,
+) -> std::io::Result<()> {
+    std::fs::write(path, film::encode(img, film, format, ch)?)
+}
 
 /// A scene file of `corpus/` (the workspace's, from either this crate or the workspace root).
 pub fn corpus(name: &str) -> String {
@@ -55,4 +72,39 @@ pub fn with_line(scene: &str, key: &str, line: &str) -> String {
 /// Alpha summed over the image: covered pixels.
 pub fn coverage(f: &Frame) -> f64 {
     f.image.rgba.iter().map(|p| f64::from(p[3])).sum()
+}
+
+/// Renders one frame; every image is checked for NaN and infinite colours (depth is +∞ only where nothing
+/// was hit).
+pub fn render_finite(scene: &str) -> Frame {
+    let mut frames = render_bytes(scene.as_bytes(), Settings::default()).expect("renders");
+    assert_eq!(frames.len(), 1);
+    let f = frames.pop().unwrap();
+    for (p, z) in f.image.rgba.iter().zip(&f.image.z) {
+        assert!(p.iter().all(|c| c.is_finite()), "colour {p:?}");
+        assert!(!z.is_nan());
+    }
+    f
+}
+
+/// The renderer's warnings for a scene.
+pub fn warnings(scene: &str) -> Vec<String> {
+    let mut r = Renderer::new(Settings::default());
+    let mut events = Vec::new();
+    for item in rib_lexer::Parser::from_bytes(scene.as_bytes()) {
+        r.item(&item, &mut events);
+    }
+    r.finish(&mut events);
+    events
+        .into_iter()
+        .filter_map(|e| match e {
+            Event::Warning(w) => Some(w.message),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The alpha of pixel (x, y).
+pub fn alpha(f: &Frame, x: u32, y: u32) -> f64 {
+    f.image.rgba[(y * f.image.width + x) as usize][3] as f64
 }

@@ -4,14 +4,201 @@
 use crate::input;
 use crate::ExitStatus;
 use mini_render::film::{self, Channels};
-use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
+use mini_render::{
+    Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings, Warning,
+};
 use ri_validate::{position, Severity};
+use rib_ast::{ExpandProcedural, Item, Request, Span};
 use rib_lexer::{Expander, Parser};
+use std::collections::{HashMap, HashSet};
 use std::io::IsTerminal;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+/// Procedural expansions and inline-archive replays nested deeper than this are skipped with a warning.
+const MAX_EXPANSION_DEPTH: usize = 16;
+
+/// What the renderer expanded itself before issue 13, until the rib-input crate takes it over (the
+/// integrator replaces this with `rib_input`): after each item, an inline archive (ArchiveBegin "name" …
+/// ArchiveEnd) is recorded and replayed at each ReadArchive "name", and a Procedural "DelayedReadArchive" or
+/// "RunProgram" is expanded in place when the renderer answers `ExpandProcedural::detail` (RunProgram only
+/// when allowed). Its warnings are the renderer's old ones, once a kind.
+pub(crate) struct Expanding {
+    programs: rib_lexer::procedural::Programs,
+    /// Folders a DelayedReadArchive's file is looked for in (the top file's first), before the current one.
+    archive_dirs: Vec<PathBuf>,
+    allow_procedurals: bool,
+    inline: HashMap<Vec<u8>, Arc<Vec<Item>>>,
+    /// The inline archive being recorded: its name, items so far and the ArchiveBegin blocks open inside it.
+    recording: Option<(Vec<u8>, Vec<Item>, u32)>,
+    depth: usize,
+    warned: HashSet<String>,
+}
+
+impl Expanding {
+    pub(crate) fn new(archive_dirs: Vec<PathBuf>, allow_procedurals: bool) -> Expanding {
+        Expanding {
+            programs: rib_lexer::procedural::Programs::new(),
+            archive_dirs,
+            allow_procedurals,
+            inline: HashMap::new(),
+            recording: None,
+            depth: 0,
+            warned: HashSet::new(),
+        }
+    }
+
+    /// One item for the renderer, then what it expands to.
+    pub(crate) fn item(&mut self, r: &mut Renderer, item: &Item, out: &mut Vec<Event>) {
+        if let Some(rec) = self.recording.as_mut() {
+            match item.as_ref().map(|r| &r.value) {
+                Ok(Request::ArchiveBegin(_)) => rec.2 += 1,
+                Ok(Request::ArchiveEnd(_)) if rec.2 == 0 => {
+                    let (name, items, _) = self.recording.take().expect("recording");
+                    self.inline.insert(name, Arc::new(items));
+                    r.item(item, out);
+                    return;
+                }
+                Ok(Request::ArchiveEnd(_)) => rec.2 -= 1,
+                _ => {}
+            }
+            rec.1.push(item.clone());
+            r.item(item, out);
+            return;
+        }
+        r.item(item, out);
+        if r.had_errors() {
+            return;
+        }
+        let Ok(req) = item else { return };
+        match &req.value {
+            Request::ArchiveBegin(a) => {
+                self.recording = Some((a.name.as_bytes().to_vec(), Vec::new(), 0));
+            }
+            Request::ReadArchive(a) => {
+                if let Some(items) = self.inline.get(a.filename.as_bytes()).cloned() {
+                    self.nested(req.span, out, |me, out| {
+                        for it in items.iter() {
+                            me.item(r, it, out);
+                        }
+                    });
+                }
+            }
+            Request::Procedural(p) => {
+                if let Some(detail) = r.detail(p, req.span) {
+                    self.expand(r, p, detail, req.span, out);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn warn(&mut self, kind: &str, span: Span, message: String, out: &mut Vec<Event>) {
+        if self.warned.insert(kind.to_string()) {
+            out.push(Event::Warning(Warning { span, message }));
+        }
+    }
+
+    /// Runs `f` one expansion level deeper, unless that passes MAX_EXPANSION_DEPTH (one warning).
+    fn nested(
+        &mut self,
+        span: Span,
+        out: &mut Vec<Event>,
+        f: impl FnOnce(&mut Expanding, &mut Vec<Event>),
+    ) {
+        if self.depth >= MAX_EXPANSION_DEPTH {
+            let message = format!(
+                "procedurals and inline archives nested more than {MAX_EXPANSION_DEPTH} deep: skipped"
+            );
+            self.warn("expansion depth", span, message, out);
+            return;
+        }
+        self.depth += 1;
+        f(self, out);
+        self.depth -= 1;
+    }
+
+    /// One procedural, in place (RISpec 3.2 §5.7).
+    fn expand(
+        &mut self,
+        r: &mut Renderer,
+        p: &rib_ast::Procedural,
+        detail: f64,
+        span: Span,
+        out: &mut Vec<Event>,
+    ) {
+        let arg = |i: usize| p.args.get(i).map(|s| s.to_string_lossy().into_owned());
+        match p.subdivfunc.as_bytes() {
+            b"DelayedReadArchive" => {
+                let file = arg(0).unwrap_or_default();
+                // The search order: the top file's folder (archive_dirs), then the current one.
+                let mut dirs: Vec<&Path> = self.archive_dirs.iter().map(|d| d.as_path()).collect();
+                dirs.push(Path::new("."));
+                let found = rib_lexer::archive::candidates(Path::new(&file), &dirs)
+                    .into_iter()
+                    .find(|p| p.is_file());
+                let kind = format!("DelayedReadArchive {file}");
+                let Some(found) = found else {
+                    let message = format!(
+                        "Procedural \"DelayedReadArchive\" \"{file}\": archive not found: skipped"
+                    );
+                    return self.warn(&kind, span, message, out);
+                };
+                let source = match rib_lexer::Source::open(&found) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        let message =
+                            format!("Procedural \"DelayedReadArchive\" \"{file}\": {e}: skipped");
+                        return self.warn(&kind, span, message, out);
+                    }
+                };
+                let dir = found.parent().map(|d| d.to_path_buf()).unwrap_or_default();
+                let extra = self.archive_dirs.clone();
+                let name = found.display().to_string();
+                self.nested(span, out, move |me, out| {
+                    let items = Expander::new(Parser::new(source), &name, dir, extra);
+                    for it in items {
+                        me.item(r, &it, out);
+                    }
+                });
+            }
+            b"RunProgram" => {
+                let (command, data) = (arg(0).unwrap_or_default(), arg(1).unwrap_or_default());
+                if !self.allow_procedurals {
+                    let message = format!(
+                        "Procedural \"RunProgram\" \"{command}\" is not run: pass --allow-procedurals to run programs a file names"
+                    );
+                    return self.warn("RunProgram not allowed", span, message, out);
+                }
+                match self.programs.expand(&command, &data, detail, span) {
+                    Ok(items) => self.nested(span, out, move |me, out| {
+                        for it in &items {
+                            me.item(r, it, out);
+                        }
+                    }),
+                    Err(e) => {
+                        let message = format!("Procedural \"RunProgram\": {e}: skipped");
+                        self.warn(&format!("RunProgram {command}"), span, message, out);
+                    }
+                }
+            }
+            b"DynamicLoad" => self.warn(
+                "DynamicLoad",
+                span,
+                "Procedural \"DynamicLoad\" is not supported (a DSO needs RenderMan's C interface): skipped"
+                    .to_string(),
+                out,
+            ),
+            other => {
+                let name = String::from_utf8_lossy(other).into_owned();
+                let message = format!("Procedural \"{name}\" is not a known procedural: skipped");
+                self.warn(&format!("procedural {name}"), span, message, out);
+            }
+        }
+    }
+}
 
 /// The arguments of `rib render`.
 #[derive(clap::Args, Debug)]
@@ -205,16 +392,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             res: args.res.as_ref().map(|r| (r[0].max(1), r[1].max(1))),
         },
         frame: args.frame,
-        follow_archives: true,
         seed: 0,
-        allow_procedurals: args.allow_procedurals,
-        archive_dirs: match args.file.as_str() {
-            "-" => Vec::new(),
-            f => std::path::Path::new(f)
-                .parent()
-                .map(|d| vec![d.to_path_buf()])
-                .unwrap_or_default(),
-        },
         run: RunSettings {
             threads: args.threads,
             bucket_size: args.bucket_size.max(1),
@@ -241,6 +419,14 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     };
     let main_name = inp.name.clone();
     let mut r = Renderer::new(settings);
+    let archive_dirs = match args.file.as_str() {
+        "-" => Vec::new(),
+        f => Path::new(f)
+            .parent()
+            .map(|d| vec![d.to_path_buf()])
+            .unwrap_or_default(),
+    };
+    let mut expanding = Expanding::new(archive_dirs, args.allow_procedurals);
     // ReadArchive is followed in place by the input layer (beside the including file first).
     let dir = match inp.name.as_str() {
         "<stdin>" => PathBuf::from("."),
@@ -256,7 +442,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
     let mut since = Instant::now();
     let mut done = false;
     while !done {
-        if !parser.next_with(|item| r.item(item, &mut events)) {
+        if !parser.next_with(|item| expanding.item(&mut r, item, &mut events)) {
             r.finish(&mut events);
             done = true;
         }
@@ -367,7 +553,9 @@ fn write_frame(
             quantize: d.quantize.unwrap_or(frame.film.quantize),
             ..frame.film
         };
-        if let Err(e) = film::write(&frame.image, &film, &path, format, d.channels) {
+        let written = film::encode(&frame.image, &film, format, d.channels)
+            .and_then(|bytes| write_atomically(&path, &bytes));
+        if let Err(e) = written {
             let _ = writeln!(err, "rib: {}: {e}", path.display());
             ok = false;
         }

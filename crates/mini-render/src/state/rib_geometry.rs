@@ -1,5 +1,5 @@
-//! Issue 8's primitives: NuPatch with TrimCurve, SubdivisionMesh, Curves, Points, Blobby and Geometry
-//! "teapot", built from the renderer-independent geometry of `rib_geom` and handed to the dicer as shapes
+//! The primitives built from rib-geom's geometry: NuPatch with TrimCurve, SubdivisionMesh, Curves, Points,
+//! Blobby and Geometry "teapot", handed to the dicer as surfaces
 //! (an untrimmed NuPatch, the teapot's Bezier patches) or as polygon meshes (everything else), through the
 //! same `polygons` path as PointsPolygons.
 //!
@@ -13,9 +13,9 @@
 
 use super::State;
 use crate::math::{v3, M4, V3};
-use crate::shapes::Shape;
-use ri_validate::Validator;
-use rib_ast::{Class, Param, ParamList, Span, Value};
+use crate::scene::prim::Vars;
+use crate::scene::vars::{Declared, PrimVar};
+use rib_ast::{Class, ParamList, Request, Span, Type, Value};
 use rib_geom::curves::Facing;
 use rib_geom::Surface;
 use std::sync::Arc;
@@ -31,19 +31,9 @@ const POINT_SIDES: usize = 12;
 /// Cells along the longest side of a Blobby's bound.
 const BLOBBY_RESOLUTION: usize = 64;
 
-/// A rib-geom surface as a renderer shape.
-#[derive(Debug)]
-struct Adapter<S: Surface>(Arc<S>);
-
-impl<S: Surface> Shape for Adapter<S> {
-    fn eval(&self, u: f64, v: f64) -> V3 {
-        self.0.eval(u, v)
-    }
-}
-
 /// No primitive variables: the attributes' colour and opacity, the TextureCoordinates.
-fn no_vars() -> crate::dice::Vars {
-    crate::dice::Vars {
+fn no_vars() -> Vars {
+    Vars {
         cs: None,
         os: None,
         n: None,
@@ -67,20 +57,15 @@ fn floats(params: &ParamList, name: &str) -> Option<Vec<f64>> {
 }
 
 /// A colour primitive variable (Cs or Os): its class, its values and the floats per colour.
-fn colour(params: &ParamList, v: &Validator, name: &str) -> Option<(Class, Vec<f64>, usize)> {
-    let p = params.get(name)?;
-    let d = v.declaration(p)?;
-    let width = (d.ty.elements(v.color_samples()) as usize).max(1);
-    Some((d.class, floats(params, name)?, width))
+fn colour(params: &ParamList, decl: &Declared, name: &str) -> Option<(Class, Vec<f64>, usize)> {
+    let d = decl.get(name)?;
+    Some((d.class, floats(params, name)?, d.elements.max(1)))
 }
 
-/// The synthetic parameter carrying a colour variable of `class` to the polygons path.
-fn colour_param(class: Class, name: &str, data: &[f64]) -> Param {
+/// The variable carrying a colour of `class` to the polygons path (as floats, like a request's).
+fn colour_var(ncomps: u32, class: Class, name: &'static str, data: &[f64]) -> PrimVar<'static> {
     let values: Vec<f32> = data.iter().map(|&x| x as f32).collect();
-    Param::new(
-        format!("{} color {name}", class.name()).as_str(),
-        Value::Floats(values),
-    )
+    PrimVar::made(name, class, Type::Color, ncomps, values)
 }
 
 /// The camera's position in object space: the point `ctm` takes to the origin (None when singular).
@@ -109,6 +94,24 @@ fn view_in_object(ctm: &M4) -> Option<V3> {
 }
 
 impl State {
+    /// A primitive built from rib-geom's geometry, or TrimCurve; false for any other request.
+    pub(super) fn rib_geometry(&mut self, r: &Request, span: Span, decl: &Declared) -> bool {
+        match r {
+            Request::NuPatch(x) => self.nupatch(x, decl, span),
+            Request::TrimCurve(x) => self.trim_curve(x, span),
+            Request::SubdivisionMesh(x) => self.subdivision_mesh(x, decl, span),
+            Request::HierarchicalSubdivisionMesh(x) => {
+                self.hierarchical_subdivision_mesh(x, decl, span)
+            }
+            Request::Curves(x) => self.curves(x, decl, span),
+            Request::Points(x) => self.points(x, decl, span),
+            Request::Blobby(x) => self.blobby(x, decl, span),
+            Request::Geometry(x) => self.named_geometry(x, span),
+            _ => return false,
+        }
+        true
+    }
+
     /// Which way ribbons and points face: toward the eye under perspective, along the view direction under
     /// orthographic projection (where every line of sight is parallel).
     fn facing_target(&self) -> Option<Facing> {
@@ -165,8 +168,8 @@ impl State {
         &mut self,
         positions: &[V3],
         faces: Vec<Vec<Vec<usize>>>,
-        extra: Vec<Param>,
-        v: &Validator,
+        extra: Vec<PrimVar<'static>>,
+        decl: &Declared,
         span: Span,
     ) {
         if faces.is_empty() {
@@ -176,15 +179,15 @@ impl State {
         for q in positions {
             p.extend_from_slice(&[q.x as f32, q.y as f32, q.z as f32]);
         }
-        let mut list = vec![Param::new("vertex point P", Value::Floats(p))];
-        list.extend(extra);
-        let params = ParamList(list);
-        let src = self.source(&params, v);
+        let ncomps = decl.color_samples;
+        let mut vars = vec![PrimVar::made("P", Class::Vertex, Type::Point, ncomps, p)];
+        vars.extend(extra);
+        let src = self.source_of(&vars);
         self.polygons(&src, faces, span);
     }
 
     /// NuPatch (RIB-FACTS §5.2 "NuPatch"), trimmed by the current TrimCurve loops.
-    pub(super) fn nupatch(&mut self, x: &rib_ast::NuPatch, v: &Validator, span: Span) {
+    fn nupatch(&mut self, x: &rib_ast::NuPatch, decl: &Declared, span: Span) {
         if !self.active {
             return;
         }
@@ -226,7 +229,7 @@ impl State {
             None => {
                 let vars = no_vars();
                 self.add(
-                    Arc::new(move || Box::new(Adapter(patch.clone())) as Box<dyn Shape>),
+                    Arc::new(move || Box::new(patch.clone()) as Box<dyn Surface>),
                     vars,
                 );
             }
@@ -250,14 +253,14 @@ impl State {
                         }
                     }
                 }
-                self.mesh_faces(&positions, faces, Vec::new(), v, span);
+                self.mesh_faces(&positions, faces, Vec::new(), decl, span);
             }
         }
     }
 
     /// TrimCurve is an attribute: the loops apply to the NuPatches that follow in its attribute block
     /// (RIB-FACTS §3 TrimCurve row). Loops that do not fit together are one warning, and no trim.
-    pub(super) fn trim_curve(&mut self, x: &rib_ast::TrimCurve, span: Span) {
+    fn trim_curve(&mut self, x: &rib_ast::TrimCurve, span: Span) {
         let loops = rib_geom::nurbs::TrimLoops::new(
             &x.ncurves,
             &x.order,
@@ -290,7 +293,7 @@ impl State {
         intargs: &[i32],
         floatargs: &[f32],
         params: &ParamList,
-        v: &Validator,
+        decl: &Declared,
         span: Span,
     ) {
         if !self.active {
@@ -358,7 +361,7 @@ impl State {
                     .collect();
                 let mut extra = Vec::new();
                 for name in ["Cs", "Os"] {
-                    let Some((class, data, width)) = colour(params, v, name) else {
+                    let Some((class, data, width)) = colour(params, decl, name) else {
                         continue;
                     };
                     // RIB-FACTS §5.2: vertex data refines by the rules of P, varying linearly, uniform per
@@ -378,23 +381,18 @@ impl State {
                         Class::FaceVarying | Class::FaceVertex => continue,
                     };
                     match refined {
-                        Ok(d) => extra.push(colour_param(class, name, &d)),
+                        Ok(d) => extra.push(colour_var(decl.color_samples, class, name, &d)),
                         Err(e) => self.geometry_error(name, span, e),
                     }
                 }
-                self.mesh_faces(&q.positions, faces, extra, v, span);
+                self.mesh_faces(&q.positions, faces, extra, decl, span);
             }
             Err(e) => self.geometry_error(name, span, e),
         }
     }
 
     /// SubdivisionMesh as Catmull-Clark (RIB-FACTS §5.2 "SubdivisionMesh tags").
-    pub(super) fn subdivision_mesh(
-        &mut self,
-        x: &rib_ast::SubdivisionMesh,
-        v: &Validator,
-        span: Span,
-    ) {
+    fn subdivision_mesh(&mut self, x: &rib_ast::SubdivisionMesh, decl: &Declared, span: Span) {
         self.subdivision(
             "SubdivisionMesh",
             x.scheme.as_bytes(),
@@ -405,17 +403,17 @@ impl State {
             x.intargs.as_deref().unwrap_or_default(),
             x.floatargs.as_deref().unwrap_or_default(),
             &x.params,
-            v,
+            decl,
             span,
         );
     }
 
     /// HierarchicalSubdivisionMesh: its three counts a tag become SubdivisionMesh's two (string arguments,
     /// and the edits they carry, are not applied: one warning).
-    pub(super) fn hierarchical_subdivision_mesh(
+    fn hierarchical_subdivision_mesh(
         &mut self,
         x: &rib_ast::HierarchicalSubdivisionMesh,
-        v: &Validator,
+        decl: &Declared,
         span: Span,
     ) {
         let nargs: Vec<i32> = x
@@ -445,13 +443,13 @@ impl State {
             &x.intargs,
             &x.floatargs,
             &x.params,
-            v,
+            decl,
             span,
         );
     }
 
     /// Curves as ribbons (RIB-FACTS §5.2 "Curves details"), facing the eye unless "N" orients them.
-    pub(super) fn curves(&mut self, x: &rib_ast::Curves, v: &Validator, span: Span) {
+    fn curves(&mut self, x: &rib_ast::Curves, decl: &Declared, span: Span) {
         if !self.active {
             return;
         }
@@ -467,7 +465,7 @@ impl State {
             b"linear" => rib_geom::curves::CurveKind::Linear,
             _ => {
                 let (vstep, basis) = (
-                    v.basis_steps().map_or(3, |s| s.1 as usize),
+                    decl.basis_steps.map_or(3, |s| s.1 as usize),
                     self.attrs.basis[1],
                 );
                 rib_geom::curves::CurveKind::Cubic { basis, vstep }
@@ -503,7 +501,7 @@ impl State {
         // linearly along a segment, vertex values through the segment's basis weights, uniform per curve.
         let vars: Vec<(&str, Class, Vec<f64>, usize)> = ["Cs", "Os"]
             .into_iter()
-            .filter_map(|n| colour(&x.params, v, n).map(|(c, d, w)| (n, c, d, w)))
+            .filter_map(|n| colour(&x.params, decl, n).map(|(c, d, w)| (n, c, d, w)))
             .collect();
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); vars.len()];
         for seg in curves.segments() {
@@ -554,13 +552,13 @@ impl State {
         let extra = vars
             .iter()
             .zip(&values)
-            .map(|((name, _, _, _), d)| colour_param(Class::Vertex, name, d))
+            .map(|((name, _, _, _), d)| colour_var(decl.color_samples, Class::Vertex, name, d))
             .collect();
-        self.mesh_faces(&positions, faces, extra, v, span);
+        self.mesh_faces(&positions, faces, extra, decl, span);
     }
 
     /// Points as small polygons facing the eye, each of its disk's area.
-    pub(super) fn points(&mut self, x: &rib_ast::Points, v: &Validator, span: Span) {
+    fn points(&mut self, x: &rib_ast::Points, decl: &Declared, span: Span) {
         if !self.active {
             return;
         }
@@ -598,19 +596,19 @@ impl State {
         // One colour a point: varying or vertex values become the polygon's uniform value.
         let mut extra = Vec::new();
         for name in ["Cs", "Os"] {
-            if let Some((class, data, _)) = colour(&x.params, v, name) {
+            if let Some((class, data, _)) = colour(&x.params, decl, name) {
                 let class = match class {
                     Class::Varying | Class::Vertex => Class::Uniform,
                     c => c,
                 };
-                extra.push(colour_param(class, name, &data));
+                extra.push(colour_var(decl.color_samples, class, name, &data));
             }
         }
-        self.mesh_faces(&positions, faces, extra, v, span);
+        self.mesh_faces(&positions, faces, extra, decl, span);
     }
 
     /// Blobby (RIB-FACTS §3.3 op codes): its 0.5 iso-surface, polygonized.
-    pub(super) fn blobby(&mut self, x: &rib_ast::Blobby, v: &Validator, span: Span) {
+    fn blobby(&mut self, x: &rib_ast::Blobby, decl: &Declared, span: Span) {
         if !self.active {
             return;
         }
@@ -645,11 +643,11 @@ impl State {
             .iter()
             .map(|t| vec![t.iter().map(|&i| i as usize).collect()])
             .collect();
-        self.mesh_faces(&mesh.positions, faces, Vec::new(), v, span);
+        self.mesh_faces(&mesh.positions, faces, Vec::new(), decl, span);
     }
 
     /// Geometry "teapot": the Newell teapot's 32 Bezier patches; other names are one warning.
-    pub(super) fn geometry(&mut self, x: &rib_ast::Geometry, _v: &Validator, span: Span) {
+    fn named_geometry(&mut self, x: &rib_ast::Geometry, span: Span) {
         if !self.active {
             return;
         }
@@ -665,7 +663,7 @@ impl State {
         for patch in rib_geom::teapot::bicubic_patches() {
             let patch = Arc::new(patch);
             self.add(
-                Arc::new(move || Box::new(Adapter(patch.clone())) as Box<dyn Shape>),
+                Arc::new(move || Box::new(patch.clone()) as Box<dyn Surface>),
                 no_vars(),
             );
         }
@@ -692,144 +690,5 @@ mod tests {
         let back = r.point(e);
         assert!(back.len() < 1e-12, "{back:?}");
         assert!(eye_in_object(&M4::scale(v3(1.0, 1.0, 0.0))).is_none());
-    }
-}
-
-/// A procedural to expand where it stands, in the state of its request (RIB-FACTS §3 Procedural notes).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Expansion {
-    /// Procedural "DelayedReadArchive" whose bound is on screen: read this file here.
-    Archive { file: String, span: Span },
-    /// Procedural "RunProgram": the program's answer for `data` at this `detail` (the bound's area in raster
-    /// pixels), to run only where procedurals are allowed.
-    Program {
-        command: String,
-        data: String,
-        detail: f64,
-        span: Span,
-    },
-}
-
-impl State {
-    /// The camera of the current options, as the frame will have it (for procedural bounds).
-    pub(super) fn current_camera(&self) -> crate::camera::Camera {
-        let o = &self.options;
-        let fa = o.frame_aspect.unwrap_or(if o.yres > 0 {
-            o.xres as f64 * o.pixel_aspect / o.yres as f64
-        } else {
-            1.0
-        });
-        crate::camera::Camera::new(
-            o.projection,
-            o.xres,
-            o.yres,
-            fa,
-            o.screen,
-            o.crop,
-            o.near,
-            o.far,
-        )
-    }
-
-    /// A bound (object space, xmin xmax ymin ymax zmin zmax) against the frame: its raster area in pixels,
-    /// or None when it is off screen (outside the sides or the clipping range).
-    fn bound_on_screen(&self, b: &[f32; 6]) -> Option<f64> {
-        let cam = self.current_camera();
-        let corners: Vec<V3> = (0..8)
-            .map(|i| {
-                self.ctm.point(v3(
-                    f64::from(b[i & 1]),
-                    f64::from(b[2 + ((i >> 1) & 1)]),
-                    f64::from(b[4 + ((i >> 2) & 1)]),
-                ))
-            })
-            .collect();
-        let lo = corners.iter().fold(corners[0], |a, &c| a.min(c));
-        let hi = corners.iter().fold(corners[0], |a, &c| a.max(c));
-        if hi.z < cam.near || lo.z > cam.far || cam.box_outside_sides(lo, hi) {
-            return None;
-        }
-        // Area of the projected corners' box, clamped to the frame; the whole frame when the bound reaches
-        // behind the eye.
-        let (w, h) = (f64::from(self.options.xres), f64::from(self.options.yres));
-        if lo.z <= cam.near.max(1e-9) {
-            return Some(w * h);
-        }
-        let r: Vec<(f64, f64)> = corners.iter().map(|&c| cam.raster(c)).collect();
-        let x0 = r
-            .iter()
-            .map(|p| p.0)
-            .fold(f64::INFINITY, f64::min)
-            .clamp(0.0, w);
-        let x1 = r
-            .iter()
-            .map(|p| p.0)
-            .fold(f64::NEG_INFINITY, f64::max)
-            .clamp(0.0, w);
-        let y0 = r
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::INFINITY, f64::min)
-            .clamp(0.0, h);
-        let y1 = r
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::NEG_INFINITY, f64::max)
-            .clamp(0.0, h);
-        Some((x1 - x0) * (y1 - y0))
-    }
-
-    /// Procedural (RIB-FACTS §3 Procedural notes): expanded only when its bound is on screen.
-    pub(super) fn procedural(&mut self, x: &rib_ast::Procedural, span: Span) {
-        if !self.active || self.recording.is_some() {
-            if self.recording.is_some() {
-                self.warn(
-                    "procedural in object",
-                    span,
-                    "Procedural inside ObjectBegin/ObjectEnd is not expanded: skipped",
-                );
-            }
-            return;
-        }
-        let Some(detail) = self.bound_on_screen(&x.bound) else {
-            return;
-        };
-        let arg = |i: usize| x.args.get(i).map(|s| s.to_string_lossy().into_owned());
-        match x.subdivfunc.as_bytes() {
-            b"DelayedReadArchive" => match arg(0) {
-                Some(file) => self.expansions.push(Expansion::Archive { file, span }),
-                None => self.warn(
-                    "DelayedReadArchive args",
-                    span,
-                    "Procedural \"DelayedReadArchive\" without a file name: skipped",
-                ),
-            },
-            b"RunProgram" => match (arg(0), arg(1)) {
-                (Some(command), data) => self.expansions.push(Expansion::Program {
-                    command,
-                    data: data.unwrap_or_default(),
-                    detail,
-                    span,
-                }),
-                _ => self.warn(
-                    "RunProgram args",
-                    span,
-                    "Procedural \"RunProgram\" without a program: skipped",
-                ),
-            },
-            b"DynamicLoad" => self.warn(
-                "DynamicLoad",
-                span,
-                "Procedural \"DynamicLoad\" is not supported (a DSO needs RenderMan's C interface): skipped",
-            ),
-            other => {
-                let name = String::from_utf8_lossy(other).into_owned();
-                self.warn(
-                    &format!("procedural {name}"),
-                    span,
-                    format!("Procedural \"{name}\" is not a known procedural: skipped"),
-                );
-            }
-        }
     }
 }

@@ -1,0 +1,295 @@
+//! The renderer's graphics state (RISpec 3.2 chapter 4; the defaults of its options and attributes): it reads
+//! each typed request after the validator, with the request's declarations resolved ([`Declared`]), and
+//! builds the scene contract of `crate::scene`: options frozen at WorldBegin, the attribute and transformation
+//! stacks, motion blocks, shaders and lights, and at WorldEnd a [`Scene`] of primitives.
+//!
+//! One concern a file, each adding to [`State`]: `options.rs` (options and Display), `attributes.rs`
+//! (attributes, the transformation stack, coordinate systems), `motion.rs` (MotionBegin blocks and moving
+//! primitives), `shading.rs` (shaders and lights), `geometry.rs` (quadrics, polygons, patches and objects),
+//! `rib_geometry.rs` (the primitives built from rib-geom's geometry), `procedural.rs` (procedural bounds).
+//! This file holds the state itself and the stream's structure (frames and worlds); it uses nothing of the
+//! files beside it but their methods.
+
+use crate::camera::Camera;
+use crate::lights::{Light, LightKeys, LightParams};
+use crate::math::{Rgb, M4};
+use crate::scene::prim::Vars;
+use crate::scene::vars::Declared;
+use crate::scene::{Attributes, Options, Overrides, Primitive, Scene, Warning};
+use crate::shaders::{Surface, Volume};
+use crate::shapes::Maker;
+use rib_ast::{Handle, Request, Span};
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+
+mod attributes;
+mod geometry;
+mod motion;
+mod options;
+mod procedural;
+mod rib_geometry;
+mod shading;
+#[cfg(test)]
+mod tests;
+
+/// Transformation keys of a moving coordinate system: (time, matrix), times increasing.
+type Keys = Arc<[(f64, M4)]>;
+
+/// The lights on a primitive at each of its motion times (`State::light_cache`).
+type LightCache = (Arc<[usize]>, Vec<f64>, Option<Arc<[Vec<Light>]>>);
+
+/// A MotionBegin block being read (RENDER-NOTES §1.10): one request a key.
+struct MotionBlock {
+    times: Vec<f64>,
+    /// The key the next request gives.
+    next: usize,
+    /// The current transformation before the block, as keys (one when static).
+    base: Vec<(f64, M4)>,
+    /// The transformation after each key's request (a moving transformation).
+    xforms: Vec<M4>,
+    /// The primitives each key's request made (a deforming primitive).
+    shapes: Vec<Vec<(Maker, Vars)>>,
+    /// Each key's Color (true) or Opacity (false).
+    colors: Vec<Rgb>,
+    color_kind: bool,
+    /// Each key's Surface: its shader name and the shader.
+    surfaces: Vec<(Vec<u8>, Surface)>,
+    /// Each key's Atmosphere (None: not built in).
+    atmospheres: Vec<(Vec<u8>, Option<Volume>)>,
+    /// Each key's LightSource: its shader name, its handle and its parameters (None: casts no light).
+    lights: Vec<(Vec<u8>, Handle, Option<LightParams>)>,
+    span: Span,
+}
+
+/// An ObjectBegin block, being recorded or recorded: its primitives with their transform relative to the
+/// block, their attributes and variables.
+#[derive(Default)]
+struct Object {
+    prims: Vec<(Maker, M4, Arc<Attributes>, Vars)>,
+}
+
+/// The graphics state of a stream: what the requests so far have set, and the world being built.
+pub(crate) struct State {
+    overrides: Overrides,
+    options: Options,
+    frame_options: Vec<Options>,
+    attrs: Arc<Attributes>,
+    /// The current transformation; its first key when it moves.
+    ctm: M4,
+    /// The keys of a moving current transformation (None: static).
+    ctm_keys: Option<Keys>,
+    stack: Vec<(Option<Arc<Attributes>>, M4, Option<Keys>)>,
+    world_to_camera: M4,
+    /// The keys of a moving camera (a motion block before WorldBegin).
+    world_keys: Option<Keys>,
+    coordsys: HashMap<Vec<u8>, (M4, Option<Keys>)>,
+    in_world: bool,
+    frame: Option<i32>,
+    worlds: i32,
+    /// Build the current world's primitives (false when --frame skips it).
+    active: bool,
+    frame_filter: Option<i32>,
+    prims: Vec<Primitive>,
+    lights: Vec<Light>,
+    /// The keys of each light given in a motion block (None: a still light), by its index in `lights`, whose
+    /// entry is the light at shutter open.
+    light_keys: Vec<Option<Arc<LightKeys>>>,
+    /// Whether any light of this world moves: without one, nothing about lights is looked at per primitive.
+    moving_lights: bool,
+    /// The lights at each motion time of the last primitive lit by a moving light (the lights on, the times),
+    /// shared by the primitives after it that have the same.
+    light_cache: Option<LightCache>,
+    light_handles: HashMap<Handle, usize>,
+    objects: HashMap<Handle, Arc<Object>>,
+    recording: Option<(Handle, Object, M4)>,
+    motion: Option<MotionBlock>,
+    warned: HashSet<String>,
+    shared_ctm: Option<Arc<M4>>,
+    /// Warnings not yet handed on (`Renderer` drains them after each request).
+    pub warnings: Vec<Warning>,
+}
+
+fn f(x: f32) -> f64 {
+    x as f64
+}
+
+impl State {
+    /// The state at the start of a stream: the defaults with the `overrides`; `frame_filter` picks the one
+    /// frame to build (FrameBegin's number, or the ordinal of a world block without one).
+    pub(crate) fn new(overrides: Overrides, frame_filter: Option<i32>) -> State {
+        let mut options = Options::default();
+        overrides.options(&mut options);
+        let mut attrs = Attributes::default();
+        overrides.attributes(&mut attrs);
+        State {
+            overrides,
+            options,
+            frame_options: Vec::new(),
+            attrs: Arc::new(attrs),
+            ctm: M4::IDENTITY,
+            ctm_keys: None,
+            stack: Vec::new(),
+            world_to_camera: M4::IDENTITY,
+            world_keys: None,
+            coordsys: HashMap::new(),
+            in_world: false,
+            frame: None,
+            worlds: 0,
+            active: true,
+            frame_filter,
+            prims: Vec::new(),
+            lights: Vec::new(),
+            light_keys: Vec::new(),
+            moving_lights: false,
+            light_cache: None,
+            light_handles: HashMap::new(),
+            objects: HashMap::new(),
+            recording: None,
+            motion: None,
+            warned: HashSet::new(),
+            shared_ctm: None,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Warns once per `kind`.
+    pub(crate) fn warn(&mut self, kind: &str, span: Span, message: impl Into<String>) {
+        if self.warned.insert(kind.to_string()) {
+            self.warnings.push(Warning {
+                span,
+                message: message.into(),
+            });
+        }
+    }
+
+    fn nrgb(&self) -> Option<&[f64]> {
+        self.options.nrgb.as_deref()
+    }
+
+    fn attrs_mut(&mut self) -> &mut Attributes {
+        Arc::make_mut(&mut self.attrs)
+    }
+
+    /// One request, just after the validator saw it, with its parameters' declarations (`d`). Returns a
+    /// finished frame at WorldEnd.
+    pub(crate) fn request(&mut self, r: &Request, span: Span, d: &Declared) -> Option<Scene> {
+        if self.motion.is_some() && !matches!(r, Request::MotionEnd(_)) {
+            return self.motion_key(r, span, d);
+        }
+        self.request_now(r, span, d)
+    }
+
+    /// One request outside a motion block (or a key of one that is read as it is): the stream's structure
+    /// here, the rest by concern (options, attributes and transformations, shading and lights, geometry).
+    fn request_now(&mut self, r: &Request, span: Span, d: &Declared) -> Option<Scene> {
+        if self.overrides.replaces(r) {
+            return None;
+        }
+        match r {
+            Request::Version(_) | Request::Declare(_) | Request::ArchiveRecord(_) => {}
+            // The input layer reads an archive's requests after its ReadArchive (or warns that it could not),
+            // and inline archive definitions never reach the state (`Renderer::item`).
+            Request::ReadArchive(_) => {}
+            Request::FrameBegin(fb) => {
+                self.frame = Some(fb.frame);
+                self.frame_options.push(self.options.clone());
+                self.push(true);
+            }
+            Request::FrameEnd(_) => {
+                if let Some(o) = self.frame_options.pop() {
+                    self.options = o;
+                }
+                self.pop();
+                self.frame = None;
+            }
+            Request::WorldBegin(_) => {
+                self.worlds += 1;
+                self.in_world = true;
+                self.world_to_camera = self.ctm;
+                self.world_keys = self.ctm_keys.clone();
+                self.coordsys
+                    .insert(b"world".to_vec(), (self.ctm, self.ctm_keys.clone()));
+                self.push(true);
+                let number = self.frame.unwrap_or(self.worlds);
+                self.active = self.frame_filter.is_none_or(|n| n == number);
+                self.prims.clear();
+                self.lights.clear();
+                self.clear_light_keys();
+                self.light_handles.clear();
+            }
+            Request::WorldEnd(_) => {
+                self.in_world = false;
+                self.pop();
+                let prims = std::mem::take(&mut self.prims);
+                let lights = std::mem::take(&mut self.lights);
+                self.clear_light_keys();
+                self.objects.clear();
+                if self.active {
+                    return Some(self.scene(prims, lights));
+                }
+            }
+            Request::MotionBegin(x) => self.motion_begin(x, span),
+            Request::MotionEnd(_) => self.motion_end(),
+            Request::Procedural(x) => self.procedural(x, span),
+            other => {
+                let handled = self.option(other, span, d)
+                    || self.attribute(other, span)
+                    || self.transform(other, span)
+                    || self.shading(other, span)
+                    || self.geometry(other, span, d)
+                    || self.rib_geometry(other, span, d);
+                if !handled {
+                    let name = String::from_utf8_lossy(other.name()).into_owned();
+                    let what = if other.spec().is_some_and(|s| s.is_primitive()) {
+                        "is not supported yet: skipped"
+                    } else {
+                        "is ignored by the renderer"
+                    };
+                    self.warn(&name, span, format!("{name} {what}"));
+                }
+            }
+        }
+        None
+    }
+
+    /// The camera of the current options, as the frame will have it (also for procedural bounds).
+    fn current_camera(&self) -> Camera {
+        let o = &self.options;
+        let fa = o.frame_aspect.unwrap_or(if o.yres > 0 {
+            o.xres as f64 * o.pixel_aspect / o.yres as f64
+        } else {
+            1.0
+        });
+        Camera::new(
+            o.projection,
+            o.xres,
+            o.yres,
+            fa,
+            o.screen,
+            o.crop,
+            o.near,
+            o.far,
+        )
+    }
+
+    fn scene(&mut self, prims: Vec<Primitive>, lights: Vec<Light>) -> Scene {
+        let o = self.options.clone();
+        let mut camera = self.current_camera();
+        if o.lens.is_some() && !camera.is_perspective() {
+            self.warn(
+                "depth of field ortho",
+                Span::default(),
+                "DepthOfField with an orthographic projection (no lens model for it): the camera is a pinhole",
+            );
+        } else {
+            camera.lens = o.lens;
+        }
+        Scene {
+            frame: self.frame,
+            options: o,
+            camera,
+            prims,
+            lights,
+        }
+    }
+}

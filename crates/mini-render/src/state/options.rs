@@ -1,0 +1,319 @@
+//! Options (RISpec 3.2 §4.1; their defaults): the camera and display requests before WorldBegin, frozen
+//! for the world that follows; command-line overrides are put back over them after each one.
+
+use super::shading::ShaderArgs;
+use super::{f, State};
+use crate::camera::{Lens, Projection};
+use crate::film::{Channels, Exposure, Quantize};
+use crate::filter::{Filter, Kind};
+use crate::math::M4;
+use crate::scene::vars::Declared;
+use crate::scene::{Display, MAX_SAMPLES};
+use crate::shaders::ShaderParams;
+use rib_ast::{Request, Span};
+
+impl State {
+    /// An option request; false for any other request.
+    pub(super) fn option(&mut self, r: &Request, span: Span, d: &Declared) -> bool {
+        match r {
+            Request::Format(x) => {
+                self.options.xres = x.xresolution.max(0) as u32;
+                self.options.yres = x.yresolution.max(0) as u32;
+                self.options.pixel_aspect = if x.pixelaspectratio > 0.0 {
+                    f(x.pixelaspectratio)
+                } else {
+                    1.0
+                };
+            }
+            Request::FrameAspectRatio(x) => self.options.frame_aspect = Some(f(x.frameratio)),
+            Request::ScreenWindow(x) => {
+                self.options.screen = Some([f(x.left), f(x.right), f(x.bottom), f(x.top)])
+            }
+            Request::CropWindow(x) => {
+                self.options.crop =
+                    [f(x.xmin), f(x.xmax), f(x.ymin), f(x.ymax)].map(|c| c.clamp(0.0, 1.0))
+            }
+            Request::Projection(x) => {
+                match x.name.as_bytes() {
+                    b"perspective" => {
+                        let fov = x
+                            .params
+                            .get("fov")
+                            .and_then(|p| p.value.to_floats())
+                            .and_then(|v| v.first().copied())
+                            .unwrap_or(90.0);
+                        self.options.projection = Projection::Perspective { fov: f(fov) };
+                    }
+                    b"orthographic" => self.options.projection = Projection::Orthographic,
+                    other => {
+                        let name = String::from_utf8_lossy(other).into_owned();
+                        self.warn(
+                            &format!("projection {name}"),
+                            span,
+                            format!("Projection \"{name}\" is not supported: orthographic is used"),
+                        );
+                        self.options.projection = Projection::Orthographic;
+                    }
+                }
+                // The current transformation is the camera transformation from here on (PRMan and Aqsis).
+                self.ctm = M4::IDENTITY;
+                self.ctm_keys = None;
+            }
+            Request::Clipping(x) => {
+                self.options.near = f(x.near).max(1e-10);
+                self.options.far = f(x.far).max(self.options.near);
+            }
+            Request::PixelSamples(x) => {
+                // Values below 1 clamp to 1 (RENDER-NOTES §1.3).
+                let (sx, sy) = (x.xsamples.max(1.0), x.ysamples.max(1.0));
+                // More than 64 × 64 samples a pixel would only exhaust memory (our cap).
+                if sx > MAX_SAMPLES as f32 || sy > MAX_SAMPLES as f32 {
+                    self.warn(
+                        "pixelsamples",
+                        span,
+                        format!(
+                            "PixelSamples {sx} {sy}: at most {MAX_SAMPLES} a direction are taken"
+                        ),
+                    );
+                }
+                self.options.samples = (
+                    sx.min(MAX_SAMPLES as f32) as u32,
+                    sy.min(MAX_SAMPLES as f32) as u32,
+                );
+            }
+            Request::PixelFilter(x) => {
+                let name = x.filter.to_string_lossy().into_owned();
+                let kind = Kind::from_name(&name).unwrap_or_else(|| {
+                    self.warn(
+                        &format!("filter {name}"),
+                        span,
+                        format!("PixelFilter \"{name}\" is not known: the gaussian filter is used"),
+                    );
+                    Kind::Gaussian
+                });
+                self.options.filter = Filter {
+                    kind,
+                    xwidth: f(x.xwidth).max(1e-3),
+                    ywidth: f(x.ywidth).max(1e-3),
+                };
+            }
+            Request::Exposure(x) => {
+                let mut gamma = f(x.gamma);
+                if gamma <= 0.0 || !gamma.is_finite() {
+                    self.warn(
+                        "exposure gamma",
+                        span,
+                        format!("Exposure gamma {gamma} is not positive: 1 is used"),
+                    );
+                    gamma = 1.0;
+                }
+                self.options.film.exposure = Exposure {
+                    gain: f(x.gain),
+                    gamma,
+                };
+            }
+            Request::Quantize(x) => {
+                let q = Quantize {
+                    one: x.one as f64,
+                    min: x.min as f64,
+                    max: x.max as f64,
+                    dither: f(x.ditheramplitude),
+                };
+                match x.type_.as_bytes() {
+                    b"rgba" | b"rgb" => self.options.film.quantize = q,
+                    b"z" => {
+                        if q.one != 0.0 {
+                            self.warn(
+                                "quantize z",
+                                span,
+                                "Quantize \"z\" is not supported: depth is written as floats",
+                            );
+                        }
+                    }
+                    other => {
+                        let t = String::from_utf8_lossy(other).into_owned();
+                        self.warn(
+                            &format!("quantize {t}"),
+                            span,
+                            format!("Quantize \"{t}\" is not supported"),
+                        );
+                    }
+                }
+            }
+            Request::Display(x) => self.display(x, span),
+            Request::Imager(x) => {
+                let name = x.name.to_string_lossy().into_owned();
+                if name == "background" {
+                    // RIB-FACTS §6.2: Aqsis calls the colour "bgcolor" (RISpec's name UNCONFIRMED); "color"
+                    // and "background" are read too, first found wins; white when none is given.
+                    let res = ShaderArgs {
+                        params: &x.params,
+                        nrgb: self.nrgb(),
+                    };
+                    let c = ["bgcolor", "color", "background"]
+                        .iter()
+                        .find_map(|n| res.color(n));
+                    self.options.film.background = Some(c.unwrap_or([1.0; 3]));
+                } else if name == "null" || name.is_empty() {
+                    self.options.film.background = None;
+                } else {
+                    self.warn(
+                        &format!("imager {name}"),
+                        span,
+                        format!("imager shader \"{name}\" is not built in: ignored"),
+                    );
+                }
+            }
+            Request::Hider(x) => {
+                if let Some(j) = x.params.get("jitter").and_then(|p| p.value.to_floats()) {
+                    self.options.jitter = j.first().is_none_or(|&j| j != 0.0);
+                }
+                let t = x.type_.to_string_lossy().into_owned();
+                if t != "hidden" && t != "stochastic" && t != "raytrace" {
+                    self.warn(
+                        &format!("hider {t}"),
+                        span,
+                        format!("Hider \"{t}\" is not supported: hidden is used"),
+                    );
+                }
+            }
+            Request::ColorSamples(x) => {
+                let n = d.color_samples as usize;
+                if n == 3
+                    && x.nrgb.len() == 9
+                    && x.nrgb
+                        .iter()
+                        .enumerate()
+                        .all(|(i, &c)| c == if i % 4 == 0 { 1.0 } else { 0.0 })
+                {
+                    self.options.nrgb = None;
+                } else if x.nrgb.len() == n * 3 {
+                    self.options.nrgb = Some(x.nrgb.iter().map(|&c| c as f64).collect());
+                }
+            }
+            Request::RiOption(x) => {
+                let name = x.name.to_string_lossy().into_owned();
+                let mut used = false;
+                if name == "limits" {
+                    if let Some(e) = x.params.get("eyesplits").and_then(|p| p.value.to_floats()) {
+                        if let Some(&e) = e.first() {
+                            self.options.eyesplits = e.max(0.0) as u32;
+                            used = true;
+                        }
+                    }
+                }
+                if name == "mini-render" {
+                    if let Some(h) = x.params.get("lenshalf").and_then(|p| p.value.to_floats()) {
+                        self.options.lens_half = h.first().is_some_and(|&h| h != 0.0);
+                        used = true;
+                    }
+                }
+                if !used {
+                    self.warn(
+                        &format!("option {name}"),
+                        span,
+                        format!("Option \"{name}\" is ignored"),
+                    );
+                }
+            }
+            Request::DepthOfField(x) => self.options.lens = self.depth_of_field(x, span),
+            Request::Shutter(x) => {
+                let (a, b) = (f(x.opentime), f(x.closetime));
+                self.options.shutter = if a.is_finite() && b.is_finite() {
+                    (a.min(b), a.max(b))
+                } else {
+                    (0.0, 0.0)
+                };
+            }
+            _ => return false,
+        }
+        self.overrides.options(&mut self.options);
+        true
+    }
+
+    /// DepthOfField's lens (RENDER-NOTES §1.11, §4.25): None for the pinhole (no fstop, an infinite one, or
+    /// values the circle of confusion cannot take, each with a warning).
+    fn depth_of_field(&mut self, x: &rib_ast::DepthOfField, span: Span) -> Option<Lens> {
+        let fstop = f(x.fstop?);
+        // RI_INFINITY is 1e38; anything from 1e30 up is taken as infinite.
+        if !fstop.is_finite() || fstop >= 1e30 {
+            return None;
+        }
+        let (fl, d) = (f(x.focallength?), f(x.focaldistance?));
+        let bad = if !(fstop > 0.0 && fl > 0.0 && d > 0.0 && fl.is_finite() && d.is_finite()) {
+            Some("fstop, focallength and focaldistance must be positive")
+        } else if d <= fl {
+            // RENDER-NOTES §4.25: the RISpec multiplier f·D/(D − f) is infinite or negative.
+            Some("focaldistance must exceed focallength (the circle of confusion is infinite or negative)")
+        } else {
+            None
+        };
+        if let Some(why) = bad {
+            self.warn(
+                "depth of field",
+                span,
+                format!("DepthOfField {fstop} {fl} {d}: {why}; the camera is a pinhole"),
+            );
+            return None;
+        }
+        Some(Lens {
+            radius: 0.5 * fl / fstop,
+            inv_focus: 1.0 / d,
+        })
+    }
+
+    fn display(&mut self, x: &rib_ast::Display, span: Span) {
+        let name = x.name.to_string_lossy().into_owned();
+        let ty = x.type_.to_string_lossy().into_owned();
+        let mode = x.mode.to_string_lossy().into_owned();
+        let channels = Channels::from_mode(&mode).unwrap_or_else(|| {
+            self.warn(
+                &format!("mode {mode}"),
+                span,
+                format!("Display mode \"{mode}\" is not supported: rgba is written"),
+            );
+            Channels {
+                rgb: true,
+                a: true,
+                z: false,
+            }
+        });
+        let (plus, name) = match name.strip_prefix('+') {
+            Some(n) => (true, n.to_string()),
+            None => (false, name),
+        };
+        if !plus {
+            self.options.displays.clear();
+        }
+        let floats = |n: &str| x.params.get(n).and_then(|p| p.value.to_floats());
+        let mut quantize = None;
+        if let Some(q) = floats("quantize").filter(|q| q.len() == 4) {
+            if q[0] != 0.0 {
+                self.warn(
+                    "display zero",
+                    span,
+                    "Display \"quantize\" with a nonzero zero level: the zero level is taken as 0",
+                );
+            }
+            quantize = Some(Quantize {
+                one: f(q[1]),
+                min: f(q[2]),
+                max: f(q[3]),
+                dither: self.options.film.quantize.dither,
+            });
+        }
+        if let Some(d) = floats("dither").and_then(|d| d.first().copied()) {
+            quantize = Some(Quantize {
+                dither: f(d),
+                ..quantize.unwrap_or(self.options.film.quantize)
+            });
+        }
+        self.options.displays.push(Display {
+            name,
+            ty,
+            channels,
+            quantize,
+            span,
+        });
+    }
+}

@@ -1,0 +1,274 @@
+//! Shading (RISpec 3.2 §4.2 "Shading"; the shaders of its Appendix A): Surface, Atmosphere and the other
+//! shader requests, LightSource and Illuminate, and the lights of a world (those that move, and which of them
+//! light a primitive at each of its motion times).
+
+use super::{f, State};
+use crate::lights::{Base, Light, LightParams};
+use crate::math::{keys_at, v3, Rgb, M4, V3};
+use crate::scene::vars::to_rgb;
+use crate::scene::Attributes;
+use crate::shaders::{ShaderParams, Surface, Volume};
+use rib_ast::{Handle, ParamList, Request, Span};
+use std::sync::Arc;
+
+/// The parameters of one shader call, read by name (a colour through the ColorSamples matrix).
+pub(super) struct ShaderArgs<'a> {
+    pub params: &'a ParamList,
+    pub nrgb: Option<&'a [f64]>,
+}
+
+impl ShaderParams for ShaderArgs<'_> {
+    fn float(&self, name: &str) -> Option<f64> {
+        let v = self.params.get(name)?.value.to_floats()?;
+        v.first().map(|&x| x as f64)
+    }
+    fn color(&self, name: &str) -> Option<Rgb> {
+        let v = self.params.get(name)?.value.to_floats()?;
+        to_rgb(&v, self.nrgb)
+    }
+}
+
+impl State {
+    /// A shader or light request; false for any other request.
+    pub(super) fn shading(&mut self, r: &Request, span: Span) -> bool {
+        match r {
+            Request::Surface(x) => {
+                let s = self.surface_shader(x, span);
+                let a = self.attrs_mut();
+                a.surface = s;
+                a.surface_keys = None;
+            }
+            Request::LightSource(x) => self.light(&x.name, &x.handle, &x.params, span),
+            Request::AreaLightSource(x) => {
+                self.warn(
+                    "arealight",
+                    span,
+                    "AreaLightSource is not supported: the light is ignored",
+                );
+                let _ = x;
+            }
+            Request::Illuminate(x) => {
+                if let Some(&i) = self.light_handles.get(&x.light) {
+                    let a = self.attrs_mut();
+                    let mut l: Vec<usize> = a.lights.iter().copied().filter(|&l| l != i).collect();
+                    if x.onoff != 0 {
+                        l.push(i);
+                        l.sort_unstable();
+                    }
+                    a.lights = l.into();
+                }
+            }
+            Request::Atmosphere(x) => {
+                let v = self.atmosphere_shader(x, span);
+                let a = self.attrs_mut();
+                a.atmosphere = v;
+                a.atmosphere_keys = None;
+            }
+            Request::Displacement(rib_ast::Displacement { name, .. })
+            | Request::Interior(rib_ast::Interior { name, .. })
+            | Request::Exterior(rib_ast::Exterior { name, .. }) => {
+                let name = name.to_string_lossy().into_owned();
+                let kind = String::from_utf8_lossy(r.name()).into_owned();
+                self.warn(
+                    &format!("{kind} {name}"),
+                    span,
+                    format!("{kind} shader \"{name}\" is not supported: ignored"),
+                );
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    /// The surface shader of a Surface call (unknown: defaultsurface, with a warning).
+    pub(super) fn surface_shader(&mut self, x: &rib_ast::Surface, span: Span) -> Surface {
+        let name = x.name.to_string_lossy().into_owned();
+        let nrgb = self.options.nrgb.clone();
+        let res = ShaderArgs {
+            params: &x.params,
+            nrgb: nrgb.as_deref(),
+        };
+        let s = Surface::from_name(&name, &res);
+        if ["texturename", "texname"].iter().any(|t| {
+            x.params.get(t).is_some_and(|p| matches!(&p.value, rib_ast::Value::Str(s) if !s.is_empty())
+                || matches!(&p.value, rib_ast::Value::Strs(v) if v.iter().any(|s| !s.is_empty())))
+        }) {
+            self.warn("textures", span, "textures are not supported: texture maps are ignored");
+        }
+        s.unwrap_or_else(|| {
+            self.warn(
+                &format!("surface {name}"),
+                span,
+                format!(
+                    "surface shader \"{name}\" is not built in: defaultsurface is used instead"
+                ),
+            );
+            Surface::Default
+        })
+    }
+
+    /// The volume shader of an Atmosphere call (None for "null", none, or one not built in, with a warning).
+    pub(super) fn atmosphere_shader(
+        &mut self,
+        x: &rib_ast::Atmosphere,
+        span: Span,
+    ) -> Option<Volume> {
+        let name = x.name.to_string_lossy().into_owned();
+        let nrgb = self.options.nrgb.clone();
+        let res = ShaderArgs {
+            params: &x.params,
+            nrgb: nrgb.as_deref(),
+        };
+        let v = Volume::from_name(&name, &res);
+        if v.is_none() && !(name.is_empty() || name == "null") {
+            self.warn(
+                &format!("atmosphere {name}"),
+                span,
+                format!("Atmosphere shader \"{name}\" is not built in: ignored"),
+            );
+        }
+        v
+    }
+
+    /// A LightSource outside a motion block (or the first key of one): the light, on from here.
+    pub(super) fn light(
+        &mut self,
+        name: &rib_ast::RString,
+        handle: &Handle,
+        params: &ParamList,
+        span: Span,
+    ) {
+        if let Some(p) = self.light_params(name, params, span) {
+            self.add_light(handle, &p);
+        }
+    }
+
+    /// A light made from its parameters in the current coordinate system, on from here.
+    pub(super) fn add_light(&mut self, handle: &Handle, p: &LightParams) {
+        let light = p.light(&self.light_space());
+        let index = self.lights.len();
+        self.lights.push(light);
+        self.light_keys.push(None);
+        self.light_handles.insert(handle.clone(), index);
+        let a = self.attrs_mut();
+        let mut l = a.lights.to_vec();
+        l.push(index);
+        l.sort_unstable();
+        a.lights = l.into();
+    }
+
+    /// The transformation of a light's `from` and `to` to camera space: the current one. A light in a moving
+    /// coordinate system lights the scene as it is at shutter open, where the scene is shaded (RENDER-NOTES
+    /// §1.10).
+    pub(super) fn light_space(&self) -> M4 {
+        match &self.ctm_keys {
+            Some(k) => keys_at(k, self.options.shutter.0),
+            None => self.ctm,
+        }
+    }
+
+    /// A LightSource's parameters (RISpec Appendix A defaults); None for a light that casts nothing (a name
+    /// not built in and not like one), with one warning a name.
+    pub(super) fn light_params(
+        &mut self,
+        name: &rib_ast::RString,
+        params: &ParamList,
+        span: Span,
+    ) -> Option<LightParams> {
+        let n = name.to_string_lossy().into_owned();
+        let nrgb = self.options.nrgb.clone();
+        let res = ShaderArgs {
+            params,
+            nrgb: nrgb.as_deref(),
+        };
+        let point = |p: &str, d: V3| {
+            params
+                .get(p)
+                .and_then(|p| p.value.to_floats())
+                .filter(|v| v.len() >= 3)
+                .map_or(d, |v| v3(f(v[0]), f(v[1]), f(v[2])))
+        };
+        // Names we do not know: a documented guess from the name, with one warning.
+        let base = match n.as_str() {
+            "ambientlight" | "distantlight" | "pointlight" | "spotlight" => n.as_str(),
+            s if s.contains("spot") => "spotlight",
+            s if s.contains("distant") || s.contains("sun") => "distantlight",
+            s if s.contains("ambient") => "ambientlight",
+            s if s.contains("point") => "pointlight",
+            _ => "",
+        };
+        if base != n {
+            let msg = if base.is_empty() {
+                format!("light shader \"{n}\" is not built in: it casts no light")
+            } else {
+                format!(
+                    "light shader \"{n}\" is not built in: rendered as {base} with its parameters"
+                )
+            };
+            self.warn(&format!("light {n}"), span, msg);
+        }
+        let base = match base {
+            "ambientlight" => Base::Ambient,
+            "distantlight" => Base::Distant,
+            "pointlight" => Base::Point,
+            "spotlight" => Base::Spot,
+            _ => return None,
+        };
+        Some(LightParams {
+            base,
+            intensity: res.float("intensity").unwrap_or(1.0),
+            lightcolor: res.color("lightcolor").unwrap_or([1.0; 3]),
+            from: point("from", v3(0.0, 0.0, 0.0)),
+            to: point("to", v3(0.0, 0.0, 1.0)),
+            coneangle: res.float("coneangle").unwrap_or(30f64.to_radians()),
+            conedeltaangle: res.float("conedeltaangle").unwrap_or(5f64.to_radians()),
+            beamdistribution: res.float("beamdistribution").unwrap_or(2.0),
+        })
+    }
+
+    /// Forgets the moving lights (a new world).
+    pub(super) fn clear_light_keys(&mut self) {
+        self.light_keys.clear();
+        self.moving_lights = false;
+        self.light_cache = None;
+    }
+
+    /// Whether a primitive with these attributes is lit by a moving light: one of its lights on moves and
+    /// its surface reads lights. False at once in a world without a moving light.
+    pub(super) fn lit_by_moving(&self, a: &Attributes) -> bool {
+        self.moving_lights
+            && a.surface.uses_lights()
+            && a.lights
+                .iter()
+                .any(|&i| matches!(self.light_keys.get(i), Some(Some(_))))
+    }
+
+    /// The lights `on` at each of `times` (every light on, the moving ones at that time, in the order of
+    /// `on`), or None when they are the same at every time. Consecutive primitives with the same lights and
+    /// times share one list.
+    pub(super) fn lights_over(
+        &mut self,
+        on: &Arc<[usize]>,
+        times: &[f64],
+    ) -> Option<Arc<[Vec<Light>]>> {
+        if let Some((l, t, v)) = &self.light_cache {
+            if (Arc::ptr_eq(l, on) || **l == **on) && t == times {
+                return v.clone();
+            }
+        }
+        let at: Vec<Vec<Light>> = times
+            .iter()
+            .map(|&t| {
+                on.iter()
+                    .filter_map(|&i| match self.light_keys.get(i) {
+                        Some(Some(k)) => Some(k.at(t)),
+                        _ => self.lights.get(i).cloned(),
+                    })
+                    .collect()
+            })
+            .collect();
+        let v = at.iter().any(|l| *l != at[0]).then(|| Arc::from(at));
+        self.light_cache = Some((on.clone(), times.to_vec(), v.clone()));
+        v
+    }
+}
