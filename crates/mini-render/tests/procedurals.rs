@@ -4,6 +4,7 @@
 mod common;
 use common::coverage;
 use mini_render::{Event, Frame, Renderer, Settings};
+use std::path::Path;
 
 /// A 16 x 16 orthographic frame of 4 units across, the world moved 5 away; `world` inside WorldBegin.
 fn scene(before: &str, world: &str) -> String {
@@ -13,23 +14,22 @@ fn scene(before: &str, world: &str) -> String {
     )
 }
 
-fn render(src: &str, settings: Settings) -> (Frame, Vec<String>) {
-    let mut r = Renderer::new(Settings {
-        follow_archives: true,
-        ..settings
-    });
+/// Renders `src` through the input layer as `rib render` reads it, the renderer deciding which procedurals
+/// are expanded; `allow`: RunProgram may run. The warnings: the renderer's and the input layer's.
+fn render_in(src: &str, dir: &Path, allow: bool) -> (Frame, Vec<String>) {
+    let mut r = Renderer::new(Settings::default());
     let mut events = Vec::new();
     let options = rib_input::Options {
         archives: true,
-        ..rib_input::Options::default()
+        inline_archives: true,
+        procedurals: true,
+        allow_programs: allow,
+        procedural_warnings_once: true,
+        archive_path: Vec::new(),
     };
-    let mut items = rib_input::Stream::new(
-        std::io::Cursor::new(src.as_bytes().to_vec()),
-        "<test>",
-        std::env::temp_dir(),
-        options,
-    );
-    while let Some(item) = items.next(&mut rib_ast::NeverExpand) {
+    let reader = std::io::Cursor::new(src.as_bytes().to_vec());
+    let mut items = rib_input::Stream::new(reader, "<test>", dir.to_path_buf(), options);
+    while let Some(item) = items.next(&mut r) {
         r.item(&item, &mut events);
     }
     r.finish(&mut events);
@@ -39,11 +39,18 @@ fn render(src: &str, settings: Settings) -> (Frame, Vec<String>) {
         match e {
             Event::Frame(f) => frames.push(*f),
             Event::Warning(w) => warnings.push(w.message),
-            Event::Diagnostic(d) => assert!(!d.is_error(), "{}: {}", d.code.code, d.message),
+            Event::Diagnostic(d) => {
+                assert!(!d.is_error(), "{}: {}", d.code.code, d.message);
+                warnings.push(d.message);
+            }
         }
     }
     assert_eq!(frames.len(), 1, "{warnings:?}");
     (frames.pop().unwrap(), warnings)
+}
+
+fn render(src: &str) -> (Frame, Vec<String>) {
+    render_in(src, &std::env::temp_dir(), false)
 }
 
 /// 4 pixels a unit: a unit disk covers 16 pi pixels.
@@ -52,15 +59,12 @@ const DISK: f64 = 16.0 * std::f64::consts::PI;
 #[test]
 fn inline_archives_are_drawn_where_they_are_read_not_where_they_are_defined() {
     let def = "ArchiveBegin \"ball\"\nDisk 0 1 360\nArchiveEnd";
-    let (f, w) = render(&scene(def, ""), Settings::default());
+    let (f, w) = render(&scene(def, ""));
     assert_eq!(coverage(&f), 0.0, "{w:?}");
-    let (f, w) = render(
-        &scene(
-            def,
-            "ReadArchive \"ball\"\nTranslate 0 0 1\nReadArchive \"ball\"",
-        ),
-        Settings::default(),
-    );
+    let (f, w) = render(&scene(
+        def,
+        "ReadArchive \"ball\"\nTranslate 0 0 1\nReadArchive \"ball\"",
+    ));
     assert!(
         (coverage(&f) - DISK).abs() < 0.05 * DISK,
         "{} {w:?}",
@@ -73,12 +77,8 @@ fn inline_archives_are_drawn_where_they_are_read_not_where_they_are_defined() {
 fn delayed_read_archive_is_read_only_when_its_bound_is_on_screen() {
     let d = tempfile::tempdir().unwrap();
     std::fs::write(d.path().join("disk.rib"), "Disk 0 1 360\n").unwrap();
-    let settings = || Settings {
-        archive_dirs: vec![d.path().to_path_buf()],
-        ..Settings::default()
-    };
     let on = "Procedural \"DelayedReadArchive\" [\"disk.rib\"] [-1 1 -1 1 -0.1 0.1]";
-    let (f, w) = render(&scene("", on), settings());
+    let (f, w) = render_in(&scene("", on), d.path(), false);
     assert!(
         (coverage(&f) - DISK).abs() < 0.05 * DISK,
         "{} {w:?}",
@@ -86,12 +86,12 @@ fn delayed_read_archive_is_read_only_when_its_bound_is_on_screen() {
     );
     // Off screen (x from 10 to 12): not read at all, so a missing file says nothing either.
     let off = "Procedural \"DelayedReadArchive\" [\"nowhere.rib\"] [10 12 -1 1 -0.1 0.1]";
-    let (f, w) = render(&scene("", off), settings());
+    let (f, w) = render_in(&scene("", off), d.path(), false);
     assert_eq!(coverage(&f), 0.0);
     assert!(w.is_empty(), "{w:?}");
     // On screen and missing: one warning naming it.
     let missing = "Procedural \"DelayedReadArchive\" [\"nowhere.rib\"] [-1 1 -1 1 -1 1]";
-    let (_, w) = render(&scene("", missing), settings());
+    let (_, w) = render_in(&scene("", missing), d.path(), false);
     assert!(
         w.iter()
             .any(|m| m.contains("nowhere.rib") && m.contains("not found")),
@@ -118,7 +118,7 @@ fn run_program_runs_only_when_allowed_and_answers_by_the_protocol() {
         prog.display(),
         prog.display()
     );
-    let (f, w) = render(&scene("", &world), Settings::default());
+    let (f, w) = render(&scene("", &world));
     assert_eq!(coverage(&f), 0.0);
     assert_eq!(
         w.iter()
@@ -127,11 +127,7 @@ fn run_program_runs_only_when_allowed_and_answers_by_the_protocol() {
         1,
         "{w:?}"
     );
-    let allowed = Settings {
-        allow_procedurals: true,
-        ..Settings::default()
-    };
-    let (f, w) = render(&scene("", &world), allowed);
+    let (f, w) = render_in(&scene("", &world), d.path(), true);
     assert!(
         (coverage(&f) - DISK).abs() < 0.05 * DISK,
         "{} {w:?}",
@@ -144,7 +140,7 @@ fn run_program_runs_only_when_allowed_and_answers_by_the_protocol() {
 fn dynamic_load_is_one_warning() {
     let world = "Procedural \"DynamicLoad\" [\"x.so\" \"\"] [-1 1 -1 1 -1 1]\n\
                  Procedural \"DynamicLoad\" [\"x.so\" \"\"] [-1 1 -1 1 -1 1]";
-    let (_, w) = render(&scene("", world), Settings::default());
+    let (_, w) = render(&scene("", world));
     assert_eq!(
         w.iter().filter(|m| m.contains("DynamicLoad")).count(),
         1,

@@ -73,6 +73,11 @@ pub trait Sink {
     fn expand(&mut self, _p: &Procedural, _span: Span) -> Option<Option<f64>> {
         None
     }
+    /// Whether the sink has all it wants (`rib render --sweep` needs the first frame only): reading stops
+    /// after the item that made one say so, without `finish`.
+    fn satisfied(&self) -> bool {
+        false
+    }
 }
 
 /// What the printed diagnostics added up to, and when to stop.
@@ -274,6 +279,9 @@ pub fn run(items: &mut Stream, sinks: &mut [&mut dyn Sink], report: &mut Reporti
             Ok(true) => {}
             Ok(false) => return Ended::MaxErrors,
             Err(e) => return ended(e),
+        }
+        if sinks.borrow().iter().any(|s| s.satisfied()) {
+            return Ended::Done;
         }
     }
     for s in sinks.borrow_mut().iter_mut() {

@@ -401,14 +401,13 @@ pub fn render_setting(
     s: Setting,
     threads: Option<usize>,
 ) -> Result<Rendered, String> {
-    use mini_render::{Event, Overrides, Renderer, RunSettings, Settings};
+    use mini_render::{Overrides, RunSettings, Settings};
     let settings = Settings {
         overrides: Overrides {
             samples: Some(s.samples),
             shading_rate: Some(s.rate),
             ..Overrides::default()
         },
-        follow_archives: true,
         run: RunSettings {
             threads,
             ..RunSettings::default()
@@ -417,44 +416,82 @@ pub fn render_setting(
         ..Settings::default()
     };
     let started = std::time::Instant::now();
-    let mut r = Renderer::new(settings);
-    let mut events = Vec::new();
-    let input = rib_input::Options {
+    // What `rib render` reads, but no program is run.
+    let options = rib_input::Options {
         archives: true,
+        inline_archives: true,
+        procedurals: true,
         ..rib_input::Options::default()
     };
-    let mut parser = rib_input::Stream::new(
-        std::io::Cursor::new(bytes.to_vec()),
-        "<sweep>",
-        dir.to_path_buf(),
-        input,
-    );
-    while let Some(item) = parser.next(&mut rib_ast::NeverExpand) {
-        r.item(&item, &mut events);
-        if events.iter().any(|e| matches!(e, Event::Frame(_))) {
-            break;
-        }
-    }
-    r.finish(&mut events);
+    let reader = std::io::Cursor::new(bytes.to_vec());
+    let mut items = rib_input::Stream::new(reader, "<sweep>", dir.to_path_buf(), options);
+    let mut sink = FirstFrame {
+        renderer: mini_render::Renderer::new(settings),
+        events: Vec::new(),
+        frame: None,
+        first_error: None,
+    };
+    let _ = crate::pipeline::run_quiet(&mut items, &mut [&mut sink]);
     let seconds = started.elapsed().as_secs_f64();
-    let mut first_error = None;
-    for e in events {
-        match e {
-            Event::Frame(f) => {
-                return Ok(Rendered {
-                    image: f.image,
-                    seconds,
-                    micropolygons: f.stats.micropolygons,
-                    samples: f.stats.samples,
-                })
+    match sink.frame {
+        Some(f) => Ok(Rendered {
+            image: f.image,
+            seconds,
+            micropolygons: f.stats.micropolygons,
+            samples: f.stats.samples,
+        }),
+        None => Err(sink
+            .first_error
+            .unwrap_or_else(|| "the file has no frame to render".to_string())),
+    }
+}
+
+/// The renderer until its first frame, and the first error before it.
+struct FirstFrame {
+    renderer: mini_render::Renderer,
+    events: Vec<mini_render::Event>,
+    frame: Option<mini_render::Frame>,
+    first_error: Option<String>,
+}
+
+impl FirstFrame {
+    fn take_events(&mut self) {
+        for e in self.events.drain(..) {
+            match e {
+                mini_render::Event::Frame(f) if self.frame.is_none() => self.frame = Some(*f),
+                mini_render::Event::Diagnostic(d) if d.is_error() && self.first_error.is_none() => {
+                    self.first_error = Some(format!("{}: {}", d.code.code, d.message))
+                }
+                _ => {}
             }
-            Event::Diagnostic(d) if d.is_error() && first_error.is_none() => {
-                first_error = Some(format!("{}: {}", d.code.code, d.message))
-            }
-            _ => {}
         }
     }
-    Err(first_error.unwrap_or_else(|| "the file has no frame to render".to_string()))
+}
+
+impl crate::pipeline::Sink for FirstFrame {
+    fn item(&mut self, item: &rib_ast::Item, _: &mut crate::pipeline::Out) -> std::io::Result<()> {
+        self.renderer.item(item, &mut self.events);
+        self.take_events();
+        Ok(())
+    }
+    fn finish(&mut self, _: &mut crate::pipeline::Out) -> std::io::Result<()> {
+        self.renderer.finish(&mut self.events);
+        self.take_events();
+        Ok(())
+    }
+    fn reports_parse_errors(&self) -> bool {
+        true
+    }
+    fn expand(&mut self, p: &rib_ast::Procedural, span: rib_ast::Span) -> Option<Option<f64>> {
+        Some(rib_ast::ExpandProcedural::detail(
+            &mut self.renderer,
+            p,
+            span,
+        ))
+    }
+    fn satisfied(&self) -> bool {
+        self.frame.is_some()
+    }
 }
 
 #[cfg(test)]

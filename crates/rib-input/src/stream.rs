@@ -46,6 +46,10 @@ pub struct Options {
     pub procedurals: bool,
     /// Procedural "RunProgram" may run the program a file names (`rib render --allow-procedurals`).
     pub allow_programs: bool,
+    /// Each kind of procedural not expanded (a missing archive, RunProgram not allowed, DynamicLoad, ...) is
+    /// said once a stream, as a renderer names what it does not do; off, each Procedural is said where it is,
+    /// as a linter does.
+    pub procedural_warnings_once: bool,
     /// Folders to look for archives in after the including file's, the top file's and the searchpath's
     /// (`--archive-path`); also the default (`@`) of `Option "searchpath" "archive"`.
     pub archive_path: Vec<PathBuf>,
@@ -119,6 +123,8 @@ pub struct Stream {
     programs: Option<Programs>,
     /// Frames that are expansions.
     expansions: usize,
+    /// The kinds of procedural warning said so far (`Options::procedural_warnings_once`).
+    said: HashSet<String>,
 }
 
 impl Stream {
@@ -144,6 +150,7 @@ impl Stream {
             top_canonical: Path::new(name).canonicalize().ok(),
             programs: None,
             expansions: 0,
+            said: HashSet::new(),
         }
     }
 
@@ -537,34 +544,57 @@ impl Stream {
             return;
         };
         let arg = |i: usize| p.args.get(i).map(|s| s.to_string_lossy().into_owned());
+        // Each failure has a kind (`key`): with `procedural_warnings_once`, one warning for every RunProgram
+        // not allowed, one a missing file, one for DynamicLoad.
         let result = match p.subdivfunc.as_bytes() {
             b"DelayedReadArchive" => match arg(0) {
-                Some(file) => self.delayed(&file, span),
-                None => {
-                    Err("Procedural \"DelayedReadArchive\" without a file name: skipped".into())
-                }
+                Some(file) => self
+                    .delayed(&file, span)
+                    .map_err(|m| (format!("DelayedReadArchive {file}"), m)),
+                None => Err((
+                    "DelayedReadArchive args".into(),
+                    "Procedural \"DelayedReadArchive\" without a file name: skipped".into(),
+                )),
             },
             b"RunProgram" => match arg(0) {
-                Some(command) => self.run(&command, &arg(1).unwrap_or_default(), detail, span),
-                None => Err("Procedural \"RunProgram\" without a program: skipped".into()),
+                Some(command) if !self.options.allow_programs => Err((
+                    "RunProgram not allowed".into(),
+                    format!(
+                        "Procedural \"RunProgram\" \"{command}\" is not run: pass --allow-procedurals to \
+                         run programs a file names"
+                    ),
+                )),
+                Some(command) => self
+                    .run(&command, &arg(1).unwrap_or_default(), detail, span)
+                    .map_err(|m| (format!("RunProgram {command}"), m)),
+                None => Err((
+                    "RunProgram args".into(),
+                    "Procedural \"RunProgram\" without a program: skipped".into(),
+                )),
             },
-            b"DynamicLoad" => Err(
+            b"DynamicLoad" => Err((
+                "DynamicLoad".into(),
                 "Procedural \"DynamicLoad\" is not supported (a DSO needs RenderMan's \
                  C interface): skipped"
                     .into(),
-            ),
-            other => Err(format!(
-                "Procedural \"{}\" is not a known procedural: skipped",
-                String::from_utf8_lossy(other)
             )),
+            other => {
+                let name = String::from_utf8_lossy(other);
+                Err((
+                    format!("procedural {name}"),
+                    format!("Procedural \"{name}\" is not a known procedural: skipped"),
+                ))
+            }
         };
-        if let Err(message) = result {
-            self.warn(
-                span,
-                RequestId::Procedural,
-                ErrorKind::ProceduralNotExpanded,
-                message,
-            );
+        if let Err((key, message)) = result {
+            if !self.options.procedural_warnings_once || self.said.insert(key) {
+                self.warn(
+                    span,
+                    RequestId::Procedural,
+                    ErrorKind::ProceduralNotExpanded,
+                    message,
+                );
+            }
         }
     }
 
@@ -599,12 +629,6 @@ impl Stream {
 
     /// Procedural "RunProgram": the program's answer, when programs may run.
     fn run(&mut self, command: &str, data: &str, detail: f64, span: Span) -> Result<(), String> {
-        if !self.options.allow_programs {
-            return Err(format!(
-                "Procedural \"RunProgram\" \"{command}\" is not run: pass --allow-procedurals to run \
-                 programs a file names"
-            ));
-        }
         if let Some(message) = self.too_deep() {
             return Err(message);
         }

@@ -307,6 +307,31 @@ fn dynamic_load_and_unknown_procedurals_are_warnings() {
     );
 }
 
+#[test]
+fn procedural_warnings_are_said_at_each_place_or_once_per_kind() {
+    let d = tempfile::tempdir().unwrap();
+    let top = b"Procedural \"DelayedReadArchive\" [\"gone.rib\"] [-1 1 -1 1 -1 1]\n\
+        Procedural \"DynamicLoad\" [\"a.so\" \"\"] [-1 1 -1 1 -1 1]\n\
+        Procedural \"DelayedReadArchive\" [\"gone.rib\"] [-1 1 -1 1 -1 1]\n\
+        Procedural \"DelayedReadArchive\" [\"other.rib\"] [-1 1 -1 1 -1 1]\n\
+        Procedural \"DynamicLoad\" [\"b.so\" \"\"] [-1 1 -1 1 -1 1]\n";
+    let warned = |once: bool| -> Vec<u32> {
+        let options = Options {
+            procedural_warnings_once: once,
+            ..archives()
+        };
+        items(top, d.path(), options, &mut Every(1.0, Vec::new()))
+            .iter()
+            .filter_map(|i| i.as_ref().err())
+            .inspect(|e| assert_eq!(e.kind, ErrorKind::ProceduralNotExpanded))
+            .map(|e| e.span.line)
+            .collect()
+    };
+    // A linter says every place; a renderer each missing file and each kind once.
+    assert_eq!(warned(false), [1, 2, 3, 4, 5]);
+    assert_eq!(warned(true), [1, 2, 4]);
+}
+
 #[cfg(unix)]
 #[test]
 fn run_program_runs_only_when_allowed() {

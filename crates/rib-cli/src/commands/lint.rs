@@ -139,6 +139,7 @@ pub fn run_inputs(
             inline_archives: true,
             procedurals: true,
             allow_programs: false,
+            procedural_warnings_once: false,
             archive_path: opts.archive_path.clone(),
         };
         let mut items = Stream::new(inp.reader, &inp.name, dir, input);

@@ -7,7 +7,6 @@ use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
 use rib_ast::Item;
-use rib_input::Stream;
 use std::io::IsTerminal;
 use std::io::Write;
 use std::path::PathBuf;
@@ -198,16 +197,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             res: args.res.as_ref().map(|r| (r[0].max(1), r[1].max(1))),
         },
         frame: args.frame,
-        follow_archives: true,
         seed: 0,
-        allow_procedurals: args.allow_procedurals,
-        archive_dirs: match args.file.as_str() {
-            "-" => Vec::new(),
-            f => std::path::Path::new(f)
-                .parent()
-                .map(|d| vec![d.to_path_buf()])
-                .unwrap_or_default(),
-        },
         run: RunSettings {
             threads: args.threads,
             bucket_size: args.bucket_size.max(1),
@@ -233,21 +223,17 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         },
     };
     let main_name = inp.name.clone();
-    // ReadArchive is followed in place by the input layer (beside the including file first).
-    let dir = match inp.name.as_str() {
-        "<stdin>" => PathBuf::from("."),
-        n => std::path::Path::new(n)
-            .parent()
-            .map(|p| p.to_path_buf())
-            .unwrap_or_default(),
-    };
-    // The renderer still replays inline archives and expands procedurals itself.
+    // The input layer reads what the renderer draws: archives, inline archives where ReadArchive names them,
+    // and each procedural the renderer asks for (its bound on screen); programs run only when allowed.
     let input = rib_input::Options {
         archives: true,
+        inline_archives: true,
+        procedurals: true,
+        allow_programs: args.allow_procedurals,
+        procedural_warnings_once: true,
         archive_path: args.archive_path.clone(),
-        ..rib_input::Options::default()
     };
-    let mut items = Stream::new(inp.reader, &inp.name, dir, input);
+    let mut items = crate::input::stream(inp.reader, &inp.name, input);
     let mut sink = Render {
         renderer: Renderer::new(settings),
         args,
@@ -325,6 +311,13 @@ impl Sink for Render<'_> {
     fn reports_parse_errors(&self) -> bool {
         true
     }
+    fn expand(&mut self, p: &rib_ast::Procedural, span: rib_ast::Span) -> Option<Option<f64>> {
+        Some(rib_ast::ExpandProcedural::detail(
+            &mut self.renderer,
+            p,
+            span,
+        ))
+    }
 }
 
 /// Writes a frame's outputs; `read` is the time spent reading and building its scene (for --stats).
@@ -374,7 +367,9 @@ fn write_frame(
             quantize: d.quantize.unwrap_or(frame.film.quantize),
             ..frame.film
         };
-        if let Err(e) = film::write(&frame.image, &film, &path, format, d.channels) {
+        let written = film::encode(&frame.image, &film, format, d.channels)
+            .and_then(|bytes| crate::atomic::write(&path, &bytes));
+        if let Err(e) = written {
             out.line(format!("rib: {}: {e}", path.display()));
             ok = false;
         }
