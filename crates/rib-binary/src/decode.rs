@@ -2,7 +2,7 @@
 
 use crate::defs::Define;
 use crate::error::BinError;
-use crate::MAX_TOKEN_BYTES;
+use crate::limits::MAX_TOKEN_BYTES;
 
 /// One binary token (RIB-FACTS §2.2), decoded from `buf[pos..]`.
 #[derive(Clone, Copy, Debug, PartialEq)]

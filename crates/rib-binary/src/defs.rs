@@ -3,12 +3,8 @@
 
 use crate::error::BinError;
 pub use crate::error::Define;
+use crate::limits::MAX_DEFINED_BYTES;
 use rib_ast::{lookup, RString, RequestId};
-
-/// The most bytes of names and strings a [`Definitions`] holds at once (64 MiB): defined strings are meant
-/// for parameter tokens and shader names, and the bound keeps a stream of definitions from growing memory
-/// without limit. Going over it is a `limitcheck` error.
-pub const MAX_DEFINED_BYTES: usize = 64 << 20;
 
 /// The name bound to a request code: a request of the table, or a name the table does not know (kept as
 /// written, so that an unknown extension reads back as an unknown request).

@@ -1,7 +1,7 @@
 //! The encoder: token writers (`put_*`, one binary token each, RIB-FACTS §2.2 and §2.4) and [`Encoder`], which
 //! writes typed requests as binary RIB with request codes and a string table.
 
-use crate::MAX_TOKEN_BYTES;
+use crate::limits::MAX_TOKEN_BYTES;
 use rib_ast::fxhash::FxMap;
 use rib_ast::{ArchiveRecord, ArgRef, BasisValue, Handle, ParamList, RString, Request, Value};
 use std::fmt;

@@ -147,12 +147,12 @@ impl fmt::Display for BinError {
             BinError::StringTooLong { len } => write!(
                 f,
                 "string of {len} bytes is longer than this reader accepts ({} bytes)",
-                crate::MAX_TOKEN_BYTES
+                crate::limits::MAX_TOKEN_BYTES
             ),
             BinError::FloatArrayTooLong { count } => write!(
                 f,
                 "float array of {count} values is larger than this reader accepts ({} bytes)",
-                crate::MAX_TOKEN_BYTES
+                crate::limits::MAX_TOKEN_BYTES
             ),
             BinError::DoubleOutOfRange(v) => {
                 write!(f, "float64 value {v:e} is beyond the float32 range of RIB reals")
@@ -176,7 +176,7 @@ impl fmt::Display for BinError {
             BinError::DefinitionsFull { define, len } => write!(
                 f,
                 "{define} ({len} bytes) would make the defined names and strings exceed {} bytes",
-                crate::MAX_DEFINED_BYTES
+                crate::limits::MAX_DEFINED_BYTES
             ),
         }
     }

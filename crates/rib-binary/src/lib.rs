@@ -16,19 +16,16 @@ mod decode;
 mod defs;
 mod encode;
 mod error;
+mod limits;
 mod quick;
 
 pub use decode::{decode, decode_floats_into, float_values, needed_len, BinToken, Decoded};
-pub use defs::{Define, Definitions, RequestName, MAX_DEFINED_BYTES};
+pub use defs::{Define, Definitions, RequestName};
 pub use encode::{
     fixed_form, int_width, put_define_request, put_define_string, put_float32, put_float64,
     put_float_array, put_int, put_real, put_request_ref, put_string, put_string_ref, EncodeError,
     Encoder, MAX_INTERNED_LEN,
 };
 pub use error::BinError;
+pub use limits::{MAX_DEFINED_BYTES, MAX_TOKEN_BYTES};
 pub use quick::{is_request_ref, quick_float_array, quick_request, quick_string};
-
-/// The largest string or float-array payload (in bytes) a binary token may declare: 1 GiB. A longer declared
-/// length is an error (`stringtoobig` / `arraytoobig`) before any of it is read, so a corrupt or hostile
-/// length field cannot make a reader buffer without bound.
-pub const MAX_TOKEN_BYTES: u64 = 1 << 30;

@@ -64,7 +64,7 @@ pub fn quick_float_array(buf: &[u8], at: usize) -> Option<(&[u8], usize)> {
         .get(at + 1..at + 1 + w)?
         .iter()
         .fold(0u64, |v, &x| (v << 8) | u64::from(x));
-    if count * 4 > crate::MAX_TOKEN_BYTES {
+    if count * 4 > crate::limits::MAX_TOKEN_BYTES {
         return None;
     }
     let start = at + 1 + w;

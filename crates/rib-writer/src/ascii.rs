@@ -5,8 +5,8 @@
 //! an array or a run of arguments that still does not fit goes on at `(d+2)·u`. The layout depends only on
 //! the request, its depth and the options, so formatting what this printed prints the same bytes.
 
+use crate::error::WriteError;
 use crate::num::{as_int, put_int, put_real, round_to};
-use crate::WriteError;
 use rib_ast::{
     ArchiveRecord, ArgRef, ArgType, BasisValue, BlockRole, Handle, ParamList, RString, Request,
     Value,

@@ -1,6 +1,6 @@
 //! Binary RIB output through rib-binary's [`Encoder`] (RIB-FACTS §2.4), streamed in 64 KiB pieces.
 
-use crate::WriteError;
+use crate::error::WriteError;
 use rib_ast::Request;
 use rib_binary::Encoder;
 use std::io::{self, Write};
