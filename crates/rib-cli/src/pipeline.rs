@@ -163,7 +163,17 @@ impl<'a> Reporting<'a> {
     }
 
     /// Prints what the sinks said about one item; false when reading should stop (`--max-errors`).
+    /// The common case, once an item: nothing said, nothing to do.
+    #[inline(always)]
     fn flush(&mut self, items: &Stream, said: &mut Out) -> io::Result<bool> {
+        if said.diagnostics.is_empty() && said.messages.is_empty() {
+            return Ok(true);
+        }
+        self.print(items, said)
+    }
+
+    #[inline(never)]
+    fn print(&mut self, items: &Stream, said: &mut Out) -> io::Result<bool> {
         let files = items.files();
         let recording = items.recording_inline();
         let mut go_on = true;
