@@ -131,7 +131,8 @@ codes! {
         explanation: "Illuminate names a light that no LightSource or AreaLightSource has made, or one whose \
             World or Frame block has ended (the seed: lights made inside a world or frame block are removed at \
             its end, invalidating their handles). `1` and `\"1\"` are the same handle, as in Aqsis and PRMan. \
-            Not checked after a ReadArchive or in a fragment, where the light may come from elsewhere.",
+            Not checked after an archive that could not be read (W0004) or a procedural not expanded (W0005), or in a \
+            fragment, where the light may come from elsewhere.",
         wrong: "WorldBegin\nIlluminate 1 1\nWorldEnd\n",
         right: "WorldBegin\nLightSource \"pointlight\" 1\nIlluminate 1 1\nWorldEnd\n",
     }
@@ -273,8 +274,8 @@ codes! {
             (the seed's Resources: a resource saved inside a ResourceBegin block ceases to exist at its \
             ResourceEnd; one saved outside any is global, and is kept here to the end of the stream). Resources \
             are not scoped by attribute blocks. Only the type \"attributes\" is checked: other types are \
-            renderer-specific. Not checked after a ReadArchive or in a fragment, where the save may be \
-            elsewhere.",
+            renderer-specific. Not checked after an archive that could not be read (W0004) or a procedural not \
+            expanded (W0005), or in a fragment, where the save may be elsewhere.",
         wrong: "WorldBegin\nResourceBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\n\
             ResourceEnd\nResource \"red\" \"attributes\" \"string operation\" \"restore\"\nWorldEnd\n",
         right: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\nResourceBegin\n\
@@ -307,8 +308,9 @@ codes! {
             \"screen\", \"raster\", \"NDC\", \"object\", \"shader\", \"current\") nor marked earlier: by \
             CoordinateSystem (global: kept to the end of the stream, FrameEnd included) or by \
             ScopedCoordinateSystem (the seed: kept on a stack popped by AttributeEnd, not by TransformEnd; \
-            here also by the other Ends that restore the attributes). Not checked after a ReadArchive or in a \
-            fragment, where the name may be marked elsewhere.",
+            here also by the other Ends that restore the attributes). Not checked after an archive that could not be \
+            read (W0004) or a procedural not expanded (W0005), or in a fragment, where the name may be marked \
+            elsewhere.",
         wrong: "WorldBegin\nAttributeBegin\nScopedCoordinateSystem \"lamp\"\nAttributeEnd\n\
             CoordSysTransform \"lamp\"\nWorldEnd\n",
         right: "WorldBegin\nAttributeBegin\nCoordinateSystem \"lamp\"\nAttributeEnd\n\
@@ -513,8 +515,8 @@ codes! {
         title: "Archive not read",
         explanation: "`rib lint` follows ReadArchive: it reads the archive where the request stands and checks \
             its requests in the state of the including file (handles, declarations, blocks). This archive could \
-            not be read: no file of that name in the including file's folder, the top file's folder or an \
-            `--archive-path` folder, or it is unreadable, or it is already being read (an include cycle). The \
+            not be read: no file of that name in the including file's folder, the top file's folder, an \
+            `Option \"searchpath\" \"archive\"` entry or an `--archive-path` folder, or it is unreadable, or it is already being read (an include cycle). The \
             rest of the file is checked as if the archive could have made any light or object handle, \
             resource or coordinate system. ReadArchive of an inline archive (ArchiveBegin \"name\") is not \
             looked for on disk.",

@@ -226,7 +226,7 @@ impl Validator {
         }
     }
 
-    /// A parser diagnostic: reported under E0001/W0001. A Begin or End that could not be read still opens or
+    /// A parser diagnostic, under its kind's code (`codes::of_parse`). A Begin or End that could not be read still opens or
     /// closes its block, so that one bad `FrameBegin 1.0` does not make its FrameEnd an error too.
     pub fn parse_error(&mut self, e: &ParseError, out: &mut Vec<Diagnostic>) {
         out.push(Diagnostic::from_parse(e));
