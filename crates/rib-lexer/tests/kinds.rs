@@ -5,11 +5,12 @@ use rib_ast::ArgType;
 use rib_lexer::{parse_bytes, ErrorKind, Found, Parser, Severity};
 use std::io::{self, Read};
 
-/// The kinds of the diagnostics of `src`, in stream order, with their severities.
+/// The kinds of the diagnostics of `src`, in stream order, with their severities; each says something.
 fn kinds(src: &[u8]) -> Vec<(Severity, ErrorKind)> {
     parse_bytes(src)
         .into_iter()
         .filter_map(|i| i.err())
+        .inspect(|e| assert!(!e.message.is_empty(), "{:?} without a message", e.kind))
         .map(|e| (e.severity, e.kind))
         .collect()
 }
@@ -170,6 +171,15 @@ fn arrays_and_brackets() {
     error(
         b"Polygon \"P\" [0 0 \xc8\x01\0\0\0\0]\n",
         ErrorKind::NestedArray,
+    );
+    // Found by the validate fuzz target: the message was empty.
+    let e = parse_bytes(b"Polygon \"P\" [0 0 \xc8\x01\0\0\0\0]\n")
+        .into_iter()
+        .find_map(|i| i.err())
+        .unwrap();
+    assert_eq!(
+        e.message,
+        "a binary float array of 1 value inside an array: arrays do not nest in Polygon"
     );
     error(b"Sphere 1 -1 1 ] 360\n", ErrorKind::StrayBracket);
     error(b"Frobnicate 1 ]\n", ErrorKind::StrayBracket);

@@ -98,8 +98,19 @@ impl<R: Read> Parser<R> {
                     );
                     return Err(self.fail(spec, in_request(spec, what), ErrorKind::UnclosedArray));
                 }
-                // A binary float array inside brackets (or a malformed token, which reports itself).
-                _ => return Err(self.fail(spec, String::new(), ErrorKind::NestedArray)),
+                // A binary float array inside brackets (a whole array itself, §2.2 0310), or a malformed
+                // token, which reports itself.
+                _ => {
+                    let found = match self.cur.kind {
+                        TokenKind::FloatArray => match self.lex.floats.len() {
+                            1 => "a binary float array of 1 value".to_string(),
+                            n => format!("a binary float array of {n} values"),
+                        },
+                        _ => self.describe(),
+                    };
+                    let what = format!("{found} inside an array: arrays do not nest");
+                    return Err(self.fail(spec, in_request(spec, what), ErrorKind::NestedArray));
+                }
             }
             self.bump();
         }
