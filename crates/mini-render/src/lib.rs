@@ -72,8 +72,8 @@ use scene::vars::Declared;
 #[derive(Clone, Debug, Default)]
 pub struct Settings {
     pub overrides: Overrides,
-    /// Render only the frame with this number (FrameBegin's, or the ordinal of a world block without one).
-    pub frame: Option<i32>,
+    /// Render only these frames (by FrameBegin's number, or the ordinal of a world block without one).
+    pub frames: Option<rib_ast::FrameSet>,
     pub run: RunSettings,
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
     /// (`rib render --sweep` renders its second reference so, to estimate the reference's own noise).
@@ -118,7 +118,7 @@ impl Renderer {
             // The input layer follows ReadArchive in place; an archive it could not read comes as an
             // `ErrorKind::ArchiveNotRead` item.
             validator: Validator::new(Options::default()),
-            state: state::State::new(settings.overrides.clone(), settings.frame),
+            state: state::State::new(settings.overrides.clone(), settings.frames.clone()),
             settings,
             diags: Vec::new(),
             errors: false,

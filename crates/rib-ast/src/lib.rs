@@ -5,6 +5,7 @@
 //! vocabulary every other crate shares.
 
 pub mod decl;
+pub mod frames;
 pub mod fxhash;
 pub mod item;
 pub mod modes;
@@ -14,6 +15,7 @@ pub mod table;
 pub mod value;
 
 pub use decl::{Class, DeclError, Declaration, Type};
+pub use frames::FrameSet;
 pub use item::{ErrorKind, ExpandProcedural, Found, Item, NeverExpand, ParseError, Severity};
 pub use modes::{BlockKind, BlockRole, Modes};
 pub use requests::*;

@@ -1,6 +1,6 @@
 //! The `rib` command: argument parsing and wiring; the work lives in the library crates (ripgrep style).
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use rib_cli::commands;
 use std::io;
 use std::process::ExitCode;
@@ -9,6 +9,7 @@ use std::process::ExitCode;
 #[command(
     name = "rib",
     version,
+    long_version = LONG_VERSION,
     about = "Tools for RenderMan Interface Bytestream (RIB) files"
 )]
 struct Cli {
@@ -31,9 +32,25 @@ enum Command {
     Fmt(commands::fmt::Args),
     /// List the frames of a file with their byte ranges and request counts, or split them into files.
     Frames(commands::frames::Args),
-    /// Render every frame (or one) to its Display outputs with the bundled micro-renderer.
+    /// Render every frame (or some) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
+    /// Print a completion script for a shell (bash, zsh, fish, powershell, elvish), e.g.
+    /// `rib completions bash > ~/.local/share/bash-completion/completions/rib`.
+    Completions {
+        #[arg(value_name = "SHELL")]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page (roff), e.g. `rib man > rib.1; man ./rib.1`.
+    Man,
 }
+
+/// `rib --version`: what this build reads and writes.
+const LONG_VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    "\nreads: ASCII, binary and gzip RIB (flate2 with zlib-rs), mixed in one stream",
+    "\nwrites: RIB as ASCII, binary or gzip; images as PNG, TIFF and OpenEXR",
+    "\nrenderer: the bundled REYES micro-renderer (mini-render)"
+);
 
 /// mimalloc: `rib fmt` frees each batch of requests long after allocating it (after the formatting threads
 /// are done with it), which glibc's small per-size caches do not hold: the parsing thread of `rib fmt` on the
@@ -53,6 +70,27 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(args, &mut out, &mut err),
         Command::Frames(args) => commands::frames::run(args, &mut out, &mut err),
         Command::Render(args) => commands::render::run(args, &mut out, &mut err),
+        Command::Completions { shell } => {
+            // Into memory first: `generate` panics when its writer fails (`rib completions bash | head`).
+            let mut script = Vec::new();
+            clap_complete::generate(*shell, &mut Cli::command(), "rib", &mut script);
+            match io::Write::write_all(&mut out, &script) {
+                Ok(()) => flushed(&mut out),
+                Err(_) => rib_cli::ExitStatus::Trouble,
+            }
+        }
+        Command::Man => match clap_mangen::Man::new(Cli::command()).render(&mut out) {
+            Ok(()) => flushed(&mut out),
+            Err(_) => rib_cli::ExitStatus::Trouble,
+        },
     };
     ExitCode::from(status as u8)
+}
+
+/// 0 when what was written reached standard output, 2 when it did not.
+fn flushed(out: &mut impl io::Write) -> rib_cli::ExitStatus {
+    match out.flush() {
+        Ok(()) => rib_cli::ExitStatus::Clean,
+        Err(_) => rib_cli::ExitStatus::Trouble,
+    }
 }

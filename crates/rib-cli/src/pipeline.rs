@@ -132,6 +132,8 @@ pub struct Reporting<'a> {
     pub out: &'a mut dyn Write,
     /// Human reports (standard error).
     pub err: &'a mut dyn Write,
+    /// Errors only (`--quiet`): warnings are counted, not printed.
+    pub errors_only: bool,
 }
 
 impl<'a> Reporting<'a> {
@@ -159,6 +161,7 @@ impl<'a> Reporting<'a> {
             repeats: Repeats::default(),
             out: Box::leak(Box::new(io::sink())),
             err,
+            errors_only: false,
         }
     }
 
@@ -182,6 +185,9 @@ impl<'a> Reporting<'a> {
                 continue;
             }
             let counted = self.tally.add(&mut d);
+            if !counted && self.errors_only {
+                continue;
+            }
             self.reporter.diagnostic(files, &d, self.out, self.err)?;
             if counted && self.tally.full() {
                 go_on = false;
@@ -193,6 +199,8 @@ impl<'a> Reporting<'a> {
                 Message::Note(span, severity, text) => {
                     if severity == Severity::Error {
                         self.tally.errors += 1;
+                    } else if self.errors_only {
+                        continue;
                     }
                     self.reporter
                         .note(files, &span, severity, &text, self.err)?;

@@ -94,3 +94,40 @@ fn stats_of_several_files_keeps_going_after_a_missing_one() {
     assert_eq!(v[0]["requests"], 2);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn completions_for_every_shell_and_the_manual_page_come_from_the_commands() {
+    for shell in ["bash", "zsh", "fish", "powershell", "elvish"] {
+        let o = rib(&["completions", shell], b"");
+        assert_eq!(o.status.code(), Some(0), "{shell}");
+        let script = text(&o.stdout);
+        // Every command and a command's own flag are in each script.
+        for word in ["lint", "render", "fmt", "frames", "archive-path"] {
+            assert!(script.contains(word), "{shell} completions without {word}");
+        }
+    }
+    let o = rib(&["completions", "tcsh"], b"");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("invalid value 'tcsh'"));
+
+    let o = rib(&["man"], b"");
+    assert_eq!(o.status.code(), Some(0));
+    let page = text(&o.stdout);
+    assert!(page.starts_with(".ie \\n(.g .ds Aq"), "{page}");
+    assert!(
+        page.contains(".TH rib 1") && page.contains("rib\\-render"),
+        "{page}"
+    );
+
+    let o = rib(&["--version"], b"");
+    assert_eq!(o.status.code(), Some(0));
+    let v = text(&o.stdout);
+    assert!(
+        v.starts_with(&format!("rib {}\n", env!("CARGO_PKG_VERSION"))),
+        "{v}"
+    );
+    assert!(
+        v.contains("PNG, TIFF and OpenEXR") && v.contains("gzip"),
+        "{v}"
+    );
+}

@@ -167,12 +167,136 @@ fn frames_are_numbered_and_selected() {
     assert_eq!(decode_png(&only).0.width, 7);
     assert!(!dir.path().join("only.0002.png").exists());
 
+    // A frame that is not there is a usage error, and nothing is written.
+    let none = dir.path().join("none.png");
     let o = rib(
-        &["render", "-", "--frame", "9", "-o", only.to_str().unwrap()],
+        &["render", "-", "--frame", "9", "-o", none.to_str().unwrap()],
         scene.as_bytes(),
     );
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        text(&o.stderr),
+        "<stdin>: nothing rendered: no frame of --frame 9\n"
+    );
+    assert!(!none.exists());
+
+    // Ranges and lists, as `rib fmt --frames` reads them; each output written is named.
+    let some = dir.path().join("some.png");
+    let o = rib(
+        &[
+            "render",
+            "-",
+            "--frame",
+            "2..3",
+            "-o",
+            some.to_str().unwrap(),
+        ],
+        scene.as_bytes(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(decode_png(&some).0.width, 7);
+    let e = text(&o.stderr);
+    assert!(
+        e.starts_with(&format!("wrote {} (7x4, ", some.display())) && e.ends_with(" s)\n"),
+        "{e}"
+    );
+    assert_eq!(e.lines().count(), 1, "{e}");
+    let o = rib(&["render", "-", "--frame", "2..x"], b"");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("`x` in `2..x` is not a frame number"));
+}
+
+#[test]
+fn an_output_extension_rib_cannot_write_is_a_usage_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.jpg");
+    let o = rib(
+        &[
+            "render",
+            &corpus("scene-lit-spheres.rib"),
+            "-o",
+            out.to_str().unwrap(),
+        ],
+        b"",
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        text(&o.stderr),
+        format!(
+            "rib render: -o {}: rib cannot write .jpg images; it writes .png, .tif/.tiff and .exr\n",
+            out.display()
+        )
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn several_files_render_one_after_another_and_quiet_prints_errors_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |name: &str, extra: &str| {
+        let path = dir.path().join(format!("{name}.rib"));
+        let out = dir.path().join(format!("{name}.png"));
+        std::fs::write(
+            &path,
+            format!(
+                "Display \"{}\" \"file\" \"rgb\"\nFormat 6 4 1\n{extra}WorldBegin\nSurface \"wood\"\n\
+                 Translate 0 0 2\nDisk 0 10 360\nWorldEnd\n",
+                out.display()
+            ),
+        )
+        .unwrap();
+        (path.to_str().unwrap().to_string(), out)
+    };
+    let (a, a_png) = scene("a", "");
+    let (b, b_png) = scene("b", "");
+    let o = rib(&["render", &a, &b], b"");
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("warning: surface shader \"wood\" is not built in"),
+        "{e}"
+    );
+    let wrote: Vec<&str> = e.lines().filter(|l| l.starts_with("wrote ")).collect();
+    assert_eq!(wrote.len(), 2, "{e}");
+    assert!(
+        wrote[0].contains("a.png (6x4, ") && wrote[1].contains("b.png (6x4, "),
+        "{e}"
+    );
+    assert!(a_png.exists() && b_png.exists());
+
+    // -q: nothing but errors; a file with an error still stops that file only.
+    let (c, c_png) = scene("c", "Illuminate 7 1\n");
+    std::fs::remove_file(&a_png).unwrap();
+    let o = rib(&["render", "-q", &c, &a], b"");
     assert_eq!(o.status.code(), Some(1));
-    assert!(text(&o.stderr).contains("no frame numbered 9"));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("E0011") && !e.contains("warning") && !e.contains("wrote"),
+        "{e}"
+    );
+    assert!(!c_png.exists() && a_png.exists());
+
+    // -o and --sweep take one file.
+    let o = rib(&["render", &a, &b, "-o", "x.png"], b"");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).starts_with("rib render: -o names the output of one FILE"));
+}
+
+#[test]
+fn an_empty_crop_window_is_a_warning_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("crop.png");
+    let scene = format!(
+        "Display \"{}\" \"file\" \"rgb\"\nFormat 8 6 1\nCropWindow 0.5 0.5 0 1\nWorldBegin\nWorldEnd\n",
+        out.display()
+    );
+    let o = rib(&["render", "-"], scene.as_bytes());
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert_eq!(
+        text(&o.stderr),
+        "<stdin>: warning: CropWindow covers no pixel: nothing written\n"
+    );
+    assert!(!out.exists());
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! The seed (graphics-state.txt, FrameBegin): a frame is extracted from a stream by keeping the commands inside
 //! its frame block and every command outside all frame blocks.
 
+pub use rib_ast::FrameSet;
 use rib_ast::{Request, RequestId};
 
 /// Where a request stands.
@@ -60,49 +61,6 @@ impl FrameTracker {
     /// Frame blocks begun so far.
     pub fn frames(&self) -> usize {
         self.frames
-    }
-}
-
-/// A set of frame numbers: `N`, `A..B` (both ends included), `A..`, `..B`, separated by commas.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FrameSet(Vec<(i64, i64)>);
-
-impl FrameSet {
-    pub fn parse(s: &str) -> Result<FrameSet, String> {
-        let mut ranges = Vec::new();
-        for part in s.split(',') {
-            let part = part.trim();
-            let num = |t: &str, default: i64| -> Result<i64, String> {
-                let t = t.trim();
-                if t.is_empty() {
-                    return Ok(default);
-                }
-                t.parse::<i32>()
-                    .map(i64::from)
-                    .map_err(|_| format!("`{t}` in `{s}` is not a frame number"))
-            };
-            let range = match part.split_once("..") {
-                Some((a, b)) => {
-                    let b = b.strip_prefix('=').unwrap_or(b);
-                    (num(a, i64::MIN)?, num(b, i64::MAX)?)
-                }
-                None if part.is_empty() => return Err(format!("an empty item in `{s}`")),
-                None => {
-                    let n = num(part, 0)?;
-                    (n, n)
-                }
-            };
-            if range.0 > range.1 {
-                return Err(format!("`{part}` in `{s}` is an empty range"));
-            }
-            ranges.push(range);
-        }
-        Ok(FrameSet(ranges))
-    }
-
-    pub fn contains(&self, frame: i32) -> bool {
-        let f = i64::from(frame);
-        self.0.iter().any(|&(a, b)| a <= f && f <= b)
     }
 }
 

@@ -88,7 +88,7 @@ pub(crate) struct State {
     worlds: i32,
     /// Build the current world's primitives (false when --frame skips it).
     active: bool,
-    frame_filter: Option<i32>,
+    frame_filter: Option<rib_ast::FrameSet>,
     prims: Vec<Primitive>,
     lights: Vec<Light>,
     /// The keys of each light given in a motion block (None: a still light), by its index in `lights`, whose
@@ -114,9 +114,9 @@ fn f(x: f32) -> f64 {
 }
 
 impl State {
-    /// The state at the start of a stream: the defaults with the `overrides`; `frame_filter` picks the one
-    /// frame to build (FrameBegin's number, or the ordinal of a world block without one).
-    pub(crate) fn new(overrides: Overrides, frame_filter: Option<i32>) -> State {
+    /// The state at the start of a stream: the defaults with the `overrides`; `frame_filter` picks the
+    /// frames to build (FrameBegin's number, or the ordinal of a world block without one).
+    pub(crate) fn new(overrides: Overrides, frame_filter: Option<rib_ast::FrameSet>) -> State {
         let mut options = Options::default();
         overrides.options(&mut options);
         let mut attrs = Attributes::default();
@@ -211,7 +211,10 @@ impl State {
                     .insert(b"world".to_vec(), (self.ctm, self.ctm_keys.clone()));
                 self.push(true);
                 let number = self.frame.unwrap_or(self.worlds);
-                self.active = self.frame_filter.is_none_or(|n| n == number);
+                self.active = self
+                    .frame_filter
+                    .as_ref()
+                    .is_none_or(|f| f.contains(number));
                 self.prims.clear();
                 self.lights.clear();
                 self.clear_light_keys();

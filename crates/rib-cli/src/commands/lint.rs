@@ -111,6 +111,7 @@ pub fn run_inputs(
         repeats: Default::default(),
         out,
         err,
+        errors_only: false,
     };
     let mut files = 0usize;
     if report.reporter.begin(report.out).is_err() {

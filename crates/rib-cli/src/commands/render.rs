@@ -6,7 +6,7 @@ use crate::pipeline::{self, Out, Reporting, Sink};
 use crate::ExitStatus;
 use mini_render::film::{self, Channels};
 use mini_render::{Display, Event, Frame, Overrides, Progress, Renderer, RunSettings, Settings};
-use rib_ast::Item;
+use rib_ast::{FrameSet, Item};
 use std::io::IsTerminal;
 use std::io::Write;
 use std::path::PathBuf;
@@ -16,16 +16,21 @@ use std::time::{Duration, Instant};
 /// The arguments of `rib render`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The RIB file to render; `-` reads standard input.
-    #[arg(value_name = "FILE")]
-    pub file: String,
+    /// The RIB files to render, one after another; `-` reads standard input.
+    #[arg(value_name = "FILE", required = true, num_args = 1..)]
+    pub files: Vec<String>,
     /// Output file for the first Display of each frame (a second and later frame get their number before
-    /// the extension). The format follows the extension: .png, .tif/.tiff, .exr (TIFF otherwise).
+    /// the extension), with one FILE. The format follows the extension: .png, .tif/.tiff, .exr (TIFF
+    /// without one); another extension is a usage error.
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<PathBuf>,
-    /// Render only the frame with this number.
-    #[arg(long, value_name = "N")]
-    pub frame: Option<i32>,
+    /// Render only these frames, by FrameBegin number (a world block without one counts from 1): `3`,
+    /// `1..3`, `3..5,9`, `4..` (as `rib fmt --frames`).
+    #[arg(long, visible_alias = "frames", value_name = "LIST", value_parser = FrameSet::parse)]
+    pub frame: Option<FrameSet>,
+    /// Print errors only: no warnings and no line for each file written.
+    #[arg(short, long)]
+    pub quiet: bool,
     /// Worker threads (default: one a core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -78,8 +83,8 @@ pub struct Args {
 }
 
 /// `rib render --sweep`: the table (or JSON) on standard output, the plot where asked.
-fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
-    let bytes = if args.file == "-" {
+fn sweep(args: &Args, file: &str, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
+    let bytes = if file == "-" {
         let mut b = Vec::new();
         if let Err(e) = std::io::Read::read_to_end(&mut std::io::stdin(), &mut b) {
             let _ = writeln!(err, "rib: <stdin>: {e}");
@@ -88,15 +93,15 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
         b
     } else {
         let mut b = Vec::new();
-        let opened = rib_input::Source::open(std::path::Path::new(&args.file))
+        let opened = rib_input::Source::open(std::path::Path::new(file))
             .and_then(|mut s| std::io::Read::read_to_end(&mut s, &mut b));
         if let Err(e) = opened {
-            let _ = writeln!(err, "rib: {}: {e}", args.file);
+            let _ = writeln!(err, "rib: {file}: {e}");
             return ExitStatus::Trouble;
         }
         b
     };
-    let dir = std::path::Path::new(&args.file)
+    let dir = std::path::Path::new(file)
         .parent()
         .map(std::path::Path::to_path_buf)
         .unwrap_or_default();
@@ -111,7 +116,7 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
     let report = match report {
         Ok(r) => r,
         Err(e) => {
-            let _ = writeln!(err, "rib render --sweep: {}: {e}", args.file);
+            let _ = writeln!(err, "rib render --sweep: {file}: {e}");
             return ExitStatus::Errors;
         }
     };
@@ -128,7 +133,7 @@ fn sweep(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
         return ExitStatus::Trouble;
     }
     if let Some(plot) = &args.plot {
-        let svg = crate::sweep::svg(&report, &format!("rib render --sweep {}", args.file));
+        let svg = crate::sweep::svg(&report, &format!("rib render --sweep {file}"));
         if let Err(e) = crate::atomic::write(plot, svg.as_bytes()) {
             let _ = writeln!(err, "rib render --sweep: {}: {e}", plot.display());
             return ExitStatus::Trouble;
@@ -177,13 +182,57 @@ fn output_path(
     p
 }
 
-/// Runs `rib render`: exit status 0 when every frame was written, 1 when the input has errors (nothing more
-/// is rendered after the first), 2 when the input cannot be opened or an output cannot be written.
-pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
-    if args.sweep {
-        return sweep(args, out, err);
+/// The extensions `-o` may name (`film::format_for` reads the same ones).
+const OUTPUT_EXTENSIONS: [&str; 4] = ["png", "tif", "tiff", "exr"];
+
+/// Why the arguments cannot be run, if they cannot: an `-o` whose extension names a format rib cannot write,
+/// or an `-o` or `--sweep` with several files.
+fn usage_error(args: &Args) -> Option<String> {
+    if let Some(o) = &args.output {
+        if let Some(ext) = o.extension() {
+            let ext = ext.to_string_lossy();
+            if !OUTPUT_EXTENSIONS.contains(&ext.to_ascii_lowercase().as_str()) {
+                return Some(format!(
+                    "-o {}: rib cannot write .{ext} images; it writes .png, .tif/.tiff and .exr",
+                    o.display()
+                ));
+            }
+        }
     }
-    let inp = match input::open(&args.file) {
+    if args.files.len() > 1 {
+        if args.output.is_some() {
+            return Some(
+                "-o names the output of one FILE; without it each file's Displays name theirs"
+                    .into(),
+            );
+        }
+        if args.sweep {
+            return Some("--sweep measures one FILE".into());
+        }
+    }
+    None
+}
+
+/// Runs `rib render` over each file in turn: exit status 0 when every frame was written, 1 when an input has
+/// errors (nothing more of it is rendered after the first), 2 on a usage error, when an input cannot be
+/// opened, when no frame of `--frame` is in a file, or when an output cannot be written.
+pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
+    if let Some(why) = usage_error(args) {
+        let _ = writeln!(err, "rib render: {why}");
+        return ExitStatus::Trouble;
+    }
+    if args.sweep {
+        return sweep(args, &args.files[0], out, err);
+    }
+    args.files
+        .iter()
+        .map(|file| render_file(args, file, err))
+        .fold(ExitStatus::Clean, ExitStatus::max)
+}
+
+/// `rib render` of one file.
+fn render_file(args: &Args, file: &str, err: &mut dyn Write) -> ExitStatus {
+    let inp = match input::open(file) {
         Ok(i) => i,
         Err(e) => {
             let _ = writeln!(err, "rib: {e}");
@@ -196,7 +245,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
             shading_rate: args.shading_rate,
             res: args.res.as_ref().map(|r| (r[0].max(1), r[1].max(1))),
         },
-        frame: args.frame,
+        frames: args.frame.clone(),
         seed: 0,
         run: RunSettings {
             threads: args.threads,
@@ -243,6 +292,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         write_failed: false,
     };
     let mut report = Reporting::human(&mut *err);
+    report.errors_only = args.quiet;
     let ended = pipeline::run(&mut items, &mut [&mut sink], &mut report);
     let mut status = pipeline::status(ended, &report.tally, err);
     if sink.write_failed {
@@ -254,12 +304,16 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         return status.max(ExitStatus::Errors);
     }
     if sink.rendered == 0 {
-        let what = match args.frame {
-            Some(n) => format!("no frame numbered {n}"),
-            None => "no WorldBegin/WorldEnd block".to_string(),
+        // A frame asked for that is not there is a usage error, as a missing file is.
+        let (what, code) = match &args.frame {
+            Some(f) => (format!("no frame of --frame {f}"), ExitStatus::Trouble),
+            None => (
+                "no WorldBegin/WorldEnd block".to_string(),
+                ExitStatus::Errors,
+            ),
         };
         let _ = writeln!(err, "{name}: nothing rendered: {what}");
-        return status.max(ExitStatus::Errors);
+        return status.max(code);
     }
     status
 }
@@ -329,6 +383,17 @@ fn write_frame(
     out: &mut Out,
 ) -> Result<(), ()> {
     let t0 = Instant::now();
+    if frame.image.width == 0 || frame.image.height == 0 {
+        // An empty crop window is an empty result, not a failure (said once a frame).
+        out.warn(
+            rib_ast::Span::default(),
+            match frame.number {
+                Some(n) => format!("frame {n}: CropWindow covers no pixel: nothing written"),
+                None => "CropWindow covers no pixel: nothing written".to_string(),
+            },
+        );
+        return Ok(());
+    }
     let mut displays = frame.displays.clone();
     if displays.is_empty() {
         // No Display: "ri.tif", as Aqsis does.
@@ -369,9 +434,23 @@ fn write_frame(
         };
         let written = film::encode(&frame.image, &film, format, d.channels)
             .and_then(|bytes| crate::atomic::write(&path, &bytes));
-        if let Err(e) = written {
-            out.line(format!("rib: {}: {e}", path.display()));
-            ok = false;
+        match written {
+            Err(e) => {
+                out.line(format!("rib: {}: {e}", path.display()));
+                ok = false;
+            }
+            Ok(()) if !args.quiet => {
+                let s = &frame.stats;
+                let took = read + s.split + s.sample + t0.elapsed();
+                out.line(format!(
+                    "wrote {} ({}x{}, {:.2} s)",
+                    path.display(),
+                    frame.image.width,
+                    frame.image.height,
+                    took.as_secs_f64()
+                ));
+            }
+            Ok(()) => {}
         }
     }
     if args.stats {
