@@ -148,9 +148,10 @@ codes! {
     }
     NOT_IN_MOTION = "E0013" "not-in-motion" Error {
         title: "Request not allowed in a motion block",
-        explanation: "Only the requests of the seed's \"Moving Commands\" table (transformations, geometry, \
+        explanation: "Only the moving commands of RISpec 3.2 (motion blocks: transformations, geometry, \
             Bound, Detail and the shading requests Color, Opacity, light sources and shaders) may stand inside \
-            MotionBegin/MotionEnd (RIB-FACTS §4.4; the `motion` flag of the request table).",
+            MotionBegin/MotionEnd (the `motion` flag of the request table). ReadArchive there is W0010 (Aqsis \
+            reads it, one archive a sample).",
         wrong: "WorldBegin\nMotionBegin [0 1]\nSides 1\nSides 2\nMotionEnd\nWorldEnd\n",
         right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0 0 1\nMotionEnd\nWorldEnd\n",
     }
@@ -321,7 +322,8 @@ codes! {
         explanation: "A standard tag of SubdivisionMesh or HierarchicalSubdivisionMesh has arguments that do \
             not fit it (RIB-FACTS §5.2 \"SubdivisionMesh tags\"): a crease is a chain of at least 2 vertex \
             indices with 1 sharpness; a corner lists vertices with 1 sharpness or 1 per vertex; a hole lists \
-            face indices and no floats; interpolateboundary takes nothing (or one integer mode, PRMan). Vertex \
+            face indices and no floats; interpolateboundary takes nothing (or one integer mode, PRMan; float \
+            arguments after it, as MayaMan writes, are W0010). Vertex \
             and face indices must name vertices and faces of the mesh. Other tags are not checked.",
         wrong: "WorldBegin\nSubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] [\"crease\"] [2 0] [0 1] [] \
             \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
@@ -483,6 +485,33 @@ codes! {
         wrong: "Format 640 480 1\n<read error>",
         right: "Format 640 480 1\n",
     }
+    REFERENCE_NUMBERS = "E0050" "reference-numbers" Error {
+        title: "A reference parameter given numbers",
+        explanation: "In a RenderMan 21+ (RIS) shading network, a parameter declared `reference` (`\"reference \
+            color diffuseColor\"`) takes its value from another node: its values are strings naming that \
+            node's output (`\"PxrTexture1:resultRGB\"`), whatever the declared type (RenderMan docs, \
+            Shading networks: \"connections are made with the reference keyword\"). Numbers there are \
+            neither a connection nor read as a value.",
+        wrong: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [1 0 0]\nWorldEnd\n",
+        right: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [\"tex1:resultRGB\"]\nWorldEnd\n",
+    }
+    MALFORMED_REFERENCE = "E0051" "malformed-reference" Error {
+        title: "A reference not of the form node:output",
+        explanation: "A `reference` parameter's value names a node's handle and one of its outputs, joined by \
+            a colon (`\"PxrTexture1:resultRGB\"`). A value with no colon, or nothing before or after it, names \
+            no output.",
+        wrong: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [\"tex1\"]\nWorldEnd\n",
+        right: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [\"tex1:resultRGB\"]\nWorldEnd\n",
+    }
+    UNKNOWN_SHADING_NODE = "E0052" "unknown-shading-node" Error {
+        title: "A reference to a node not made in scope",
+        explanation: "A reference names a node by the handle its Pattern or Bxdf request gave it; the node must \
+            be made before the reference, in the same attribute block or an enclosing one (nodes are \
+            attributes: they go at the AttributeEnd of their block). Not checked after an archive that could \
+            not be read (W0004), nor in a fragment, where the including file may have made the node.",
+        wrong: "WorldBegin\nAttributeBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nAttributeEnd\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [\"tex1:resultRGB\"]\nWorldEnd\n",
+        right: "WorldBegin\nAttributeBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nBxdf \"PxrDiffuse\" \"d1\" \"reference color diffuseColor\" [\"tex1:resultRGB\"]\nAttributeEnd\nWorldEnd\n",
+    }
     /// The fallback of parse warnings: a warning of a kind with no code of its own.
     PARSE_WARNING = "W0001" "parse-warning" Warning {
         title: "Input read with a warning (no more specific code)",
@@ -499,7 +528,12 @@ codes! {
         explanation: "A parameter token with no inline declaration names neither a predeclared token \
             (RIB-FACTS §6.1) nor one declared earlier with Declare, so its type is not known here (Aqsis: \
             \"undeclared token\"). A warning, not an error: renderers predeclare more tokens than §6.1 lists, \
-            and read shader parameters from the compiled shader. Reported once per token.",
+            and read shader parameters from the compiled shader. Reported once per token. The option and \
+            attribute tokens PRMan, 3Delight, Aqsis, Pixie or BMRT predeclare (`Option \"statistics\" \
+            \"endofframe\"`, `Attribute \"visibility\" \"camera\"`...) need no Declare; `rib lint --dialect \
+            aqsis` (or prman, 3delight, pixie) accepts only that renderer's, `--dialect strict` none, and the \
+            message then names the renderers that do predeclare the token. Tokens of Option and Attribute \
+            \"user\" are the user's own and are not reported. The help line's type is the value's.",
         wrong: "WorldBegin\nSurface \"stripes\" \"frequency\" 4\nWorldEnd\n",
         right: "Declare \"frequency\" \"uniform float\"\nWorldBegin\nSurface \"stripes\" \"frequency\" 4\nWorldEnd\n",
     }
@@ -565,6 +599,26 @@ codes! {
             before its end, so what follows it is not read. (`<377>` in the example is that byte.)",
         wrong: "WorldBegin\nWorldEnd\n<377>FrameBegin 2\nFrameEnd\n",
         right: "WorldBegin\nWorldEnd\nFrameBegin 2\nFrameEnd\n",
+    }
+    DUPLICATE_SHADING_NODE = "W0009" "duplicate-shading-node" Warning {
+        title: "A Bxdf or Pattern handle made twice in one block",
+        explanation: "Each Pattern and Bxdf node is known by its handle; a second node with the same handle in \
+            the same attribute block replaces the first, so references made before it and after it name \
+            different nodes. Usually a copy-and-paste slip. A node of the same handle in a nested block is \
+            not reported (it ends with that block).",
+        wrong: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"b.tex\"]\nWorldEnd\n",
+        right: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nPattern \"PxrTexture\" \"tex2\" \"string filename\" [\"b.tex\"]\nWorldEnd\n",
+    }
+    RENDERER_DIALECT = "W0010" "renderer-dialect" Warning {
+        title: "Outside RISpec 3.2, accepted by a renderer",
+        explanation: "The request breaks a rule of RISpec 3.2, but the renderer named in the message reads it \
+            (and exporters write it), so it is a warning naming that dialect, not an error: WorldBegin inside a \
+            TransformBegin block (Houdini's exporter; PRMan takes the current transformation as the camera's), \
+            ReadArchive inside a motion block (Aqsis's own regression scenes, for deformation blur of an \
+            archived mesh: each archive is one sample), an `interpolateboundary` tag with float arguments \
+            (MayaMan; the renderers read the tag and ignore them). `--format json` names the renderers.",
+        wrong: "TransformBegin\nWorldBegin\nWorldEnd\nTransformEnd\n",
+        right: "WorldBegin\nWorldEnd\n",
     }
 }
 

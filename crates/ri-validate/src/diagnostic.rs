@@ -16,6 +16,9 @@ pub struct Diagnostic {
     pub help: Option<String>,
     /// Other places it refers to ("the AttributeBegin opened here").
     pub labels: Vec<(Span, String)>,
+    /// The renderers a dialect rule is about (`"prman"`, `"aqsis"`...): those that predeclare a token the
+    /// chosen dialect does not, or that accept what RISpec does not. `--format json` prints them.
+    pub renderers: Vec<&'static str>,
 }
 
 impl Diagnostic {
@@ -28,6 +31,7 @@ impl Diagnostic {
             span,
             help: None,
             labels: Vec::new(),
+            renderers: Vec::new(),
         }
     }
 
@@ -38,6 +42,11 @@ impl Diagnostic {
 
     pub fn with_label(mut self, span: Span, label: impl Into<String>) -> Self {
         self.labels.push((span, label.into()));
+        self
+    }
+
+    pub fn with_renderers(mut self, renderers: Vec<&'static str>) -> Self {
+        self.renderers = renderers;
         self
     }
 

@@ -22,8 +22,10 @@
 pub mod codes;
 mod counts;
 pub mod diagnostic;
+pub mod dialect;
 mod motion;
 mod names;
+mod network;
 mod params;
 mod tags;
 mod transform;
@@ -31,4 +33,5 @@ mod validator;
 
 pub use codes::{Code, Severity, CODES};
 pub use diagnostic::{position, Diagnostic};
+pub use dialect::Dialect;
 pub use validator::{Options, Validator};

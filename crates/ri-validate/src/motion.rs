@@ -65,12 +65,32 @@ impl Motion {
     /// One request inside the block; `motion_ok` is the table's motion flag.
     pub fn sample(&mut self, r: &Spanned<Request>, motion_ok: bool, out: &mut Vec<Diagnostic>) {
         let name = String::from_utf8_lossy(r.value.name());
+        if let Request::ReadArchive(_) = r.value {
+            // Aqsis's regression scenes blur archived meshes so: each archive read is one sample (its
+            // requests, from another file, are not counted; see the validator).
+            out.push(
+                crate::dialect::warning(
+                    r.span,
+                    "ReadArchive inside a motion block: ReadArchive is not a moving command (RISpec 3.2 motion \
+                     blocks); Aqsis reads each archive as one sample of the motion",
+                    "for other renderers, put the MotionBegin/MotionEnd around the moving request inside each \
+                     archive",
+                    crate::dialect::Renderers::AQSIS,
+                )
+                .with_label(self.begin, "the motion block opened here"),
+            );
+            self.count += 1;
+            if let Some(n) = self.times.filter(|&n| self.count == n + 1 && !self.broken) {
+                self.too_many(&name, n, r.span, out);
+            }
+            return;
+        }
         if !motion_ok {
             out.push(
                 Diagnostic::new(
                     &NOT_IN_MOTION,
                     r.span,
-                    format!("{name} may not stand inside a motion block (it is not in the seed's table of moving commands)"),
+                    format!("{name} may not stand inside a motion block: {name} is not a moving command (RISpec 3.2 motion blocks)"),
                 )
                 .with_label(self.begin, "the motion block opened here")
                 .with_help(format!("move {name} before the MotionBegin at {}", position(&self.begin))),
@@ -82,15 +102,7 @@ impl Motion {
         }
         if let Some(n) = self.times {
             if self.count == n + 1 {
-                out.push(
-                    Diagnostic::new(
-                        &MOTION_COUNT,
-                        r.span,
-                        format!("{name} is request {} of a motion block that gives {n} time{}", self.count, plural(n)),
-                    )
-                    .with_label(self.begin, format!("{n} time{} given here", plural(n)))
-                    .with_help("give one request per time: add a time to MotionBegin or remove this request"),
-                );
+                self.too_many(&name, n, r.span, out);
             }
         }
         if !motion_ok {
@@ -125,6 +137,25 @@ impl Motion {
                 }
             }
         }
+    }
+
+    /// E0015: one request more than the block's times.
+    fn too_many(&self, name: &str, n: usize, span: Span, out: &mut Vec<Diagnostic>) {
+        out.push(
+            Diagnostic::new(
+                &MOTION_COUNT,
+                span,
+                format!(
+                    "{name} is request {} of a motion block that gives {n} time{}",
+                    self.count,
+                    plural(n)
+                ),
+            )
+            .with_label(self.begin, format!("{n} time{} given here", plural(n)))
+            .with_help(
+                "give one request per time: add a time to MotionBegin or remove this request",
+            ),
+        );
     }
 
     /// MotionEnd: too few requests (E0015).

@@ -4,6 +4,7 @@
 
 use crate::codes::{BAD_DECLARATION, UNDECLARED_PARAMETER, VALUE_COUNT, VALUE_TYPE};
 use crate::diagnostic::Diagnostic;
+use crate::dialect::{self, Dialect, Predeclared};
 use rib_ast::{Declaration, Param, ParamList, Span, Type, Value};
 use std::collections::HashSet;
 
@@ -86,6 +87,8 @@ pub struct Dictionary {
     pub ncomps: u32,
     /// Whether some Declare named a qualified token (`Option:MyOption:Name`, `Hider:hidden:jitter`).
     qualified: bool,
+    /// Whose predeclared option and attribute tokens are accepted (`dialect.rs`).
+    pub dialect: Dialect,
 }
 
 impl Default for Dictionary {
@@ -102,6 +105,7 @@ impl Default for Dictionary {
             reported: HashSet::new(),
             ncomps: 3,
             qualified: false,
+            dialect: Dialect::Any,
         }
     }
 }
@@ -129,9 +133,10 @@ impl Dictionary {
         }
     }
 
-    /// Whether a qualified token was declared (then [`Dictionary::check`] wants the request's table name).
-    pub fn has_qualified(&self) -> bool {
-        self.qualified
+    /// Whether [`Dictionary::check`] wants the request's table name (its first string argument): for a
+    /// qualified Declare, and for the name space of Option and Attribute (the dialect tables).
+    pub fn wants_table(&self, request: &str) -> bool {
+        self.qualified || matches!(request, "Option" | "Attribute")
     }
 
     /// Every parameter of one request: its declaration and its value. `table` is the request's first string
@@ -235,9 +240,26 @@ impl Dictionary {
                 if let Some(d) = self.decls.get(name) {
                     return Some(*d);
                 }
+                let mut elsewhere = dialect::Renderers::NONE;
+                if let (Some(space), true) = (table, matches!(request, "Option" | "Attribute")) {
+                    // Option/Attribute "user": the user's own tokens (PRMan docs: "arbitrarily defined
+                    // token/value pairs"); their type is the value's.
+                    if space == b"user" {
+                        return None;
+                    }
+                    match dialect::predeclared(self.dialect, request, space, name, &p.value) {
+                        Predeclared::Accepted(d) => return Some(d),
+                        Predeclared::Elsewhere(r) => elsewhere = r,
+                        Predeclared::Unknown => {}
+                    }
+                }
                 if self.reported.insert(Box::from(name)) {
                     let name = String::from_utf8_lossy(name);
-                    out.push(
+                    let help = format!(
+                        "declare it inline, e.g. \"{} {name}\", or with Declare \"{name}\" before its first use",
+                        dialect::suggested_type(&p.value)
+                    );
+                    let d = if elsewhere.is_empty() {
                         Diagnostic::new(
                             &UNDECLARED_PARAMETER,
                             span,
@@ -246,11 +268,21 @@ impl Dictionary {
                                  no inline declaration)"
                             ),
                         )
-                        .with_help(format!(
-                            "declare it inline, e.g. \"uniform float {name}\", or with Declare \"{name}\" before \
-                             its first use"
-                        )),
-                    );
+                    } else {
+                        let space = String::from_utf8_lossy(table.unwrap_or_default());
+                        Diagnostic::new(
+                            &UNDECLARED_PARAMETER,
+                            span,
+                            format!(
+                                "parameter \"{name}\" of {request} \"{space}\" is not declared: {} does not \
+                                 predeclare it (predeclared by {})",
+                                self.dialect.describe(),
+                                elsewhere.describe()
+                            ),
+                        )
+                        .with_renderers(elsewhere.names())
+                    };
+                    out.push(d.with_help(help));
                 }
                 None
             }
@@ -268,6 +300,10 @@ fn check_value(
     span: Span,
     out: &mut Vec<Diagnostic>,
 ) {
+    // A reference's value names another node's output: `network.rs` checks it.
+    if d.reference {
+        return;
+    }
     let token = || p.token.to_string_lossy();
     let found = match &p.value {
         Value::Int(_) | Value::Ints(_) => "integers",

@@ -146,6 +146,21 @@ pub fn check_tags(t: &Tags, span: Span, out: &mut Vec<Diagnostic>) -> bool {
                 }
             }
             // PRMan's later single integer mode is allowed (RIB-FACTS §5.2, UNCONFIRMED there).
+            // MayaMan writes float arguments after it; PRMan and Aqsis read the tag (unconfirmed from
+            // their documentation: chosen as a dialect warning, not an error, so its files are not refused).
+            b"interpolateboundary" if ni <= 1 && nf != 0 => {
+                out.push(crate::dialect::warning(
+                    span,
+                    &format!(
+                        "{}: tag {i} \"{name}\" has {nf} float argument{}: RISpec 3.2 gives it none (MayaMan writes \
+                         them; PRMan and Aqsis read the tag and ignore them)",
+                        t.request,
+                        if nf == 1 { "" } else { "s" }
+                    ),
+                    "write it with nargs [0 0] (or [1 0] and a mode)",
+                    crate::dialect::Renderers::PRMAN.with(crate::dialect::Renderers::AQSIS),
+                ));
+            }
             b"interpolateboundary" if ni > 1 || nf != 0 => {
                 bad(
                     format!(

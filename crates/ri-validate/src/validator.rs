@@ -9,8 +9,10 @@ use crate::codes::{
 };
 use crate::counts;
 use crate::diagnostic::{position, Diagnostic};
+use crate::dialect::{Dialect, Renderers};
 use crate::motion::Motion;
 use crate::names::{CoordSystems, Resources};
+use crate::network::Network;
 use crate::params::Dictionary;
 use crate::transform;
 use rib_ast::{
@@ -27,6 +29,8 @@ pub struct Options {
     /// that decides (not a comment, not an unscoped request, not one legal both inside and outside a world)
     /// is legal only inside a world (see `Validator::decide`).
     pub fragment: bool,
+    /// Whose predeclared option and attribute tokens to accept (`rib lint --dialect`).
+    pub dialect: Dialect,
 }
 
 /// One open block.
@@ -116,6 +120,8 @@ pub struct Validator {
     /// and frame blocks) may have been made by another file, so unknown names are not reported.
     names_opaque: bool,
     dict: Dictionary,
+    /// Pattern and Bxdf nodes per attribute block (RIS shading networks).
+    network: Network,
     /// The current Basis steps (u, v), RIB-FACTS §5.3; None in a fragment until a Basis request is seen.
     steps: Option<(u32, u32)>,
     /// Whether a Basis request was seen (a fragment decided after it keeps its steps).
@@ -144,12 +150,14 @@ impl Validator {
             coordsys: CoordSystems::default(),
             names_opaque: false,
             dict: Dictionary::default(),
+            network: Network::default(),
             steps: Some((3, 3)),
             basis_seen: false,
             overlap_closed: Vec::new(),
             previous: None,
             decls: Vec::new(),
         };
+        v.dict.dialect = options.dialect;
         if options.fragment {
             v.enter_fragment();
         }
@@ -302,7 +310,9 @@ impl Validator {
                         position(&top.span)
                     )),
                 );
-            } else {
+            } else if r.span.file == top.span.file {
+                // An archive read in the block (ReadArchive there, W0010) is one sample: its own requests
+                // are not counted.
                 m.sample(r, spec.motion_ok(), out);
             }
         }
@@ -407,6 +417,27 @@ impl Validator {
         let m = spec.modes;
         let name = spec.name;
         let world = self.stack.iter().any(|o| o.kind == BlockKind::World);
+        // Houdini's exporter puts the camera's TransformBegin around WorldBegin; PRMan renders it, taking
+        // the current transformation as the camera's.
+        if spec.id == RequestId::WorldBegin
+            && inner == Modes::T
+            && self.stack.iter().all(|o| {
+                matches!(
+                    o.kind,
+                    BlockKind::Transform | BlockKind::Frame | BlockKind::If | BlockKind::Resource
+                )
+            })
+        {
+            out.push(crate::dialect::warning(
+                span,
+                "WorldBegin inside a TransformBegin block: RISpec 3.2 allows it only at the top level or in \
+                 a frame block; PRMan reads it (Houdini's exporter writes it), the current transformation \
+                 becoming the camera's",
+                "move the TransformBegin after the camera's transformations, or leave it for PRMan",
+                Renderers::PRMAN,
+            ));
+            return;
+        }
         if spec.is_option() && world {
             let w = self
                 .stack
@@ -508,6 +539,20 @@ impl Validator {
     ) {
         match &r.value {
             Request::LightSource(l) => self.lights.define(&l.handle, self.level, r.span),
+            // RenderMan 21+: `Light "PxrRectLight" "handle"` makes a light handle as LightSource does.
+            Request::Light(l) => {
+                let h = Handle::Str(l.handle.clone());
+                self.lights.define(&h, self.level, r.span)
+            }
+            Request::EnableLightFilter(e) => self.use_handle(true, &e.light, r.span, out),
+            Request::Pattern(n) if self.archives == 0 => {
+                self.network
+                    .define("Pattern", n.handle.as_bytes(), r.span, out)
+            }
+            Request::Bxdf(n) if self.archives == 0 => {
+                self.network
+                    .define("Bxdf", n.handle.as_bytes(), r.span, out)
+            }
             Request::AreaLightSource(l) => self.lights.define(&l.handle, self.level, r.span),
             Request::ObjectBegin(o) => self.objects.define(&o.handle, self.level, r.span),
             Request::Illuminate(i) => self.use_handle(true, &i.light, r.span, out),
@@ -558,7 +603,7 @@ impl Validator {
         if let Some(p) = r.value.params() {
             if !p.is_empty() {
                 let mut table = None;
-                if self.dict.has_qualified() {
+                if self.dict.wants_table(spec.name) {
                     r.value.for_each_arg(|_, a| {
                         if let (None, rib_ast::ArgRef::Str(s)) = (table, a) {
                             table = Some(s.as_bytes());
@@ -567,6 +612,12 @@ impl Validator {
                 }
                 self.dict
                     .check(spec.name, table, p, r.span, &mut self.decls, out);
+                if self.decls.iter().any(|d| d.is_some_and(|d| d.reference)) && self.archives == 0 {
+                    // Before the stream is known not to be a fragment, the including file may have made it.
+                    let known = !self.names_opaque && self.decided;
+                    self.network
+                        .check(spec.name, p, &self.decls, known, r.span, out);
+                }
             }
         }
         if spec.is_primitive() {
@@ -585,7 +636,12 @@ impl Validator {
             return;
         }
         let (handles, code, request, maker) = if light {
-            (&self.lights, &UNKNOWN_LIGHT, "Illuminate", "LightSource")
+            (
+                &self.lights,
+                &UNKNOWN_LIGHT,
+                "Illuminate",
+                "LightSource or Light",
+            )
         } else {
             (
                 &self.objects,
@@ -673,6 +729,9 @@ impl Validator {
         if kind == BlockKind::Resource {
             self.resources.push();
         }
+        if saves_attributes(kind) {
+            self.network.push();
+        }
         self.stack.push(Open {
             kind,
             span,
@@ -705,17 +764,9 @@ impl Validator {
             BlockKind::Resource => self.resources.pop(end),
             _ => {}
         }
-        // RIB-FACTS §4.5: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
-        // attributes, Basis among them; Transform, Motion, If and Resource blocks do not.
-        if matches!(
-            o.kind,
-            BlockKind::Attribute
-                | BlockKind::World
-                | BlockKind::Frame
-                | BlockKind::Solid
-                | BlockKind::Object
-                | BlockKind::Archive
-        ) {
+        // The attributes saved at the Begin come back: Basis, coordinate systems, shading nodes.
+        if saves_attributes(o.kind) {
+            self.network.pop();
             self.steps = o.steps;
             self.coordsys.truncate(o.coordsys, end);
         }
@@ -858,6 +909,20 @@ impl Validator {
             top.else_seen = true;
         }
     }
+}
+
+/// RIB-FACTS §4.5: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
+/// attributes; Transform, Motion, If and Resource blocks do not.
+fn saves_attributes(kind: BlockKind) -> bool {
+    matches!(
+        kind,
+        BlockKind::Attribute
+            | BlockKind::World
+            | BlockKind::Frame
+            | BlockKind::Solid
+            | BlockKind::Object
+            | BlockKind::Archive
+    )
 }
 
 /// The mode bit a block puts the stream in; None for the blocks that do not change it (RIB-FACTS §4.1:

@@ -40,7 +40,13 @@ fn a_file_that_starts_inside_a_world_is_a_fragment() {
         &[],
     );
     // Forced fragment mode: an option is then inside the (implied) world.
-    let d = lint_bytes(b"Format 64 48 1\n", Options { fragment: true });
+    let d = lint_bytes(
+        b"Format 64 48 1\n",
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
+    );
     assert_eq!(d.iter().map(|d| d.code.code).collect::<Vec<_>>(), ["E0005"]);
 }
 
@@ -352,7 +358,10 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     // Other counts are still checked.
     let got = lint_bytes(
         b"Sphere 1 -1 1 360 \"Cs\" [1 0 0]\n",
-        Options { fragment: true },
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -361,7 +370,10 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     // A Basis in the fragment makes the steps known (Bezier: 5 vertices do not fit).
     let got = lint_bytes(
         format!("Basis \"bezier\" 3 \"bezier\" 3\n{curve}\n").as_bytes(),
-        Options { fragment: true },
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -371,7 +383,10 @@ fn a_fragment_skips_basis_counts_until_a_basis() {
     let got = lint_bytes(
         format!("AttributeBegin\nBasis \"bezier\" 3 \"bezier\" 3\nAttributeEnd\n{curve}\n")
             .as_bytes(),
-        Options { fragment: true },
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
     );
     assert!(got.is_empty(), "{got:#?}");
 }
@@ -498,7 +513,10 @@ fn resources_from_elsewhere_are_not_reported() {
     // The operation is checked everywhere.
     let got = lint_bytes(
         b"Resource \"a\" \"attributes\"\n",
-        Options { fragment: true },
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
     );
     assert_eq!(
         got.iter().map(|d| d.code.code).collect::<Vec<_>>(),
@@ -564,7 +582,13 @@ fn coordinate_systems_from_elsewhere_are_not_reported() {
         "WorldBegin\nReadArchive \"lib.rib\"\nCoordSysTransform \"lamp\"\nWorldEnd\n",
         &["W0004"],
     );
-    let got = lint_bytes(b"CoordSysTransform \"lamp\"\n", Options { fragment: true });
+    let got = lint_bytes(
+        b"CoordSysTransform \"lamp\"\n",
+        Options {
+            fragment: true,
+            ..Options::default()
+        },
+    );
     assert!(got.is_empty(), "{got:#?}");
     // A fragment decided by its geometry.
     check("Sphere 1 -1 1 360\nCoordSysTransform \"lamp\"\n", &[]);

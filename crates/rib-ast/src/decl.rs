@@ -56,10 +56,14 @@ pub enum Type {
     MPoint,
     Double,
     HTPoint,
+    /// RIS `struct` (PRMan 21+ shading networks): only ever a `reference` to another node's output.
+    Struct,
+    /// RIS `vstruct` (virtual struct of a pattern's outputs), likewise a reference.
+    VStruct,
 }
 
 impl Type {
-    pub const ALL: [Type; 12] = [
+    pub const ALL: [Type; 14] = [
         Type::Float,
         Type::Integer,
         Type::String,
@@ -72,6 +76,8 @@ impl Type {
         Type::MPoint,
         Type::Double,
         Type::HTPoint,
+        Type::Struct,
+        Type::VStruct,
     ];
     pub const fn name(self) -> &'static str {
         match self {
@@ -87,12 +93,16 @@ impl Type {
             Type::MPoint => "mpoint",
             Type::Double => "double",
             Type::HTPoint => "htpoint",
+            Type::Struct => "struct",
+            Type::VStruct => "vstruct",
         }
     }
     /// Values per element; `color` takes the current ColorSamples count.
     pub const fn elements(self, ncomps: u32) -> u32 {
         match self {
             Type::Float | Type::Integer | Type::String | Type::Double => 1,
+            // A struct's value is the one `node:output` string that names it.
+            Type::Struct | Type::VStruct => 1,
             Type::Point | Type::Vector | Type::Normal => 3,
             Type::Color => ncomps,
             Type::HPoint | Type::HTPoint => 4,
@@ -225,7 +235,7 @@ fn type_of(w: &[u8]) -> Option<Type> {
         .find(|t| w.eq_ignore_ascii_case(t.name().as_bytes()))
 }
 
-/// `class? reference? type? ('[' n ']')? name?` with keywords case-insensitive (§5.1 grammar).
+/// `reference? class? reference? type? ('[' n ']')? name?` with keywords case-insensitive (§5.1 grammar).
 fn parse(s: &[u8]) -> Result<(Option<Declaration>, Option<&[u8]>), DeclError> {
     let (rest, w) = words(s).map_err(|_| DeclError::Empty)?;
     if !rest.iter().all(|b| b.is_ascii_whitespace()) {
@@ -234,13 +244,17 @@ fn parse(s: &[u8]) -> Result<(Option<Declaration>, Option<&[u8]>), DeclError> {
     let mut i = 0;
     let mut reference = false;
     let mut class = None;
+    let is_reference = |w: Option<&&[u8]>| w.is_some_and(|w| w.eq_ignore_ascii_case(b"reference"));
+    // PRMan writes `reference` first ("reference color Cin"); the class may stand on either side of it.
+    if is_reference(w.get(i)) {
+        reference = true;
+        i += 1;
+    }
     if let Some(c) = w.get(i).and_then(|w| class_of(w)) {
         class = Some(c);
         i += 1;
     }
-    if w.get(i)
-        .is_some_and(|w| w.eq_ignore_ascii_case(b"reference"))
-    {
+    if !reference && is_reference(w.get(i)) {
         reference = true;
         i += 1;
     }
@@ -336,6 +350,14 @@ mod tests {
         assert_eq!(i("uniform point center").unwrap().unwrap().ty, Type::Point);
         assert_eq!(i("varying float[2] st").unwrap().unwrap().array, Some(2));
         assert!(i("reference color baseColor").unwrap().unwrap().reference);
+        assert!(i("uniform reference color c").unwrap().unwrap().reference);
+        let st = i("reference struct s").unwrap().unwrap();
+        assert!(st.reference && st.ty == Type::Struct);
+        assert_eq!(i("reference vstruct v").unwrap().unwrap().ty, Type::VStruct);
+        assert_eq!(
+            i("reference reference float x"),
+            Err(DeclError::TrailingWords("reference float x".into()))
+        );
         assert_eq!(i("uniform float"), Err(DeclError::MissingName));
         assert_eq!(i("foo bar"), Err(DeclError::UnknownType("foo".into())));
         assert_eq!(i("float a b"), Err(DeclError::TrailingWords("a b".into())));

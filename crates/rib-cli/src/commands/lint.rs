@@ -7,7 +7,7 @@ pub use crate::report::Format;
 use crate::report::Reporter;
 use crate::sinks::Lint;
 use crate::ExitStatus;
-use ri_validate::{Options, Validator};
+use ri_validate::{Dialect, Options, Validator};
 use rib_input::Stream;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -36,6 +36,35 @@ pub struct Args {
     /// (may be given more than once).
     #[arg(long, value_name = "DIR")]
     pub archive_path: Vec<PathBuf>,
+    /// Whose predeclared option and attribute tokens to accept: `any` (the default: what PRMan, 3Delight,
+    /// Aqsis, Pixie or BMRT predeclares), one renderer's, or `strict` (RISpec 3.2's only).
+    #[arg(long, value_enum, default_value_t = DialectArg::Any)]
+    pub dialect: DialectArg,
+}
+
+/// What `--dialect` takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum DialectArg {
+    Any,
+    Prman,
+    #[value(name = "3delight")]
+    Delight,
+    Aqsis,
+    Pixie,
+    Strict,
+}
+
+impl From<DialectArg> for Dialect {
+    fn from(d: DialectArg) -> Dialect {
+        match d {
+            DialectArg::Any => Dialect::Any,
+            DialectArg::Prman => Dialect::Prman,
+            DialectArg::Delight => Dialect::Delight,
+            DialectArg::Aqsis => Dialect::Aqsis,
+            DialectArg::Pixie => Dialect::Pixie,
+            DialectArg::Strict => Dialect::Strict,
+        }
+    }
 }
 
 /// What `--deny` takes.
@@ -53,6 +82,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         color: crate::report::color_on_stderr(),
         fragment: args.fragment,
         archive_path: args.archive_path.clone(),
+        dialect: args.dialect.into(),
     };
     run_inputs(
         args.files.iter().map(|f| crate::input::open(f)),
@@ -75,6 +105,8 @@ pub struct LintOptions {
     pub fragment: bool,
     /// Folders to look for archives in after the including file's and the top file's.
     pub archive_path: Vec<PathBuf>,
+    /// Whose predeclared tokens to accept (see `ri_validate::Dialect`).
+    pub dialect: Dialect,
 }
 
 impl Default for LintOptions {
@@ -86,6 +118,7 @@ impl Default for LintOptions {
             color: false,
             fragment: false,
             archive_path: Vec::new(),
+            dialect: Dialect::Any,
         }
     }
 }
@@ -124,6 +157,7 @@ pub fn run_inputs(
         report.reporter.next_input();
         let mut lint = Lint(Validator::new(Options {
             fragment: opts.fragment,
+            dialect: opts.dialect,
         }));
         let dir = match inp.name.as_str() {
             "<stdin>" => PathBuf::from("."),

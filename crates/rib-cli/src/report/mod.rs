@@ -240,6 +240,16 @@ fn push_json(s: &mut String, files: &[ArchiveFile], d: &Diagnostic) {
         Some(h) => push_str(s, h),
         None => s.push_str("null"),
     }
+    if !d.renderers.is_empty() {
+        s.push_str(",\"renderers\":[");
+        for (i, r) in d.renderers.iter().enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            push_str(s, r);
+        }
+        s.push(']');
+    }
     let chain = rib_input::archive::chain(files, &d.span);
     if !chain.is_empty() {
         s.push_str(",\"included_from\":[");
