@@ -211,6 +211,40 @@ fn a_missing_file_exits_2_and_the_others_are_still_linted() {
 }
 
 #[test]
+fn dialect_flag_chooses_whose_predeclared_tokens_count_and_json_names_the_renderers() {
+    let src = b"WorldBegin\nAttribute \"visibility\" \"camera\" [1]\nAttribute \"light\" \"shadows\" [\"on\"]\nWorldEnd\n";
+    let any = rib(&["lint", "--format", "json", "-"], src);
+    assert_eq!(
+        (any.status.code(), text(&any.stdout).trim()),
+        (Some(0), "[]")
+    );
+    let out = rib(
+        &["lint", "--format", "json", "--dialect", "prman", "-"],
+        src,
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 1);
+    assert_eq!(v[0]["code"], "W0002");
+    assert_eq!(
+        v[0]["message"],
+        "parameter \"shadows\" of Attribute \"light\" is not declared: PRMan does not predeclare it \
+         (predeclared by Aqsis and BMRT)"
+    );
+    assert_eq!(v[0]["renderers"], serde_json::json!(["aqsis", "bmrt"]));
+    let strict = rib(
+        &["lint", "--format", "json", "--dialect", "strict", "-"],
+        src,
+    );
+    let v: serde_json::Value = serde_json::from_slice(&strict.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 2);
+    assert_eq!(
+        rib(&["lint", "--dialect", "bmrt", "-"], src).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
 fn fragment_flag() {
     let out = rib(&["lint", "--fragment", "-"], b"Format 64 48 1\n");
     assert!(text(&out.stderr).contains("error[E0005]"));
