@@ -31,6 +31,9 @@ enum Command {
     Fmt(commands::fmt::Args),
     /// List the frames of a file with their byte ranges and request counts, or split them into files.
     Frames(commands::frames::Args),
+    /// List every file a stream needs, by kind (archives, shaders, textures, outputs, programs), with the
+    /// request that names each, whether it is there and the frames that need it. Never runs anything.
+    Deps(commands::deps::Args),
     /// Render every frame (or one) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
 }
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(args, &mut out, &mut err),
         Command::Frames(args) => commands::frames::run(args, &mut out, &mut err),
         Command::Render(args) => commands::render::run(args, &mut out, &mut err),
+        Command::Deps(args) => commands::deps::run(args, &mut out, &mut err),
     };
     ExitCode::from(status as u8)
 }

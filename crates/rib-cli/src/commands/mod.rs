@@ -1,3 +1,4 @@
+pub mod deps;
 pub mod fmt;
 pub mod frames;
 pub mod json;
