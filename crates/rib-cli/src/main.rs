@@ -34,6 +34,10 @@ enum Command {
     /// List every file a stream needs, by kind (archives, shaders, textures, outputs, programs), with the
     /// request that names each, whether it is there and the frames that need it. Never runs anything.
     Deps(commands::deps::Args),
+    /// Rewrite a stream on its way to the renderer: rename shaders or textures, drop requests or parameters,
+    /// set options and attributes, scale for a preview, keep frames, inline archives, replace geometry with
+    /// its bound; applied in the order given, written as `rib fmt` writes it.
+    Filter(commands::filter::Args),
     /// Render every frame (or one) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
 }
@@ -57,6 +61,7 @@ fn main() -> ExitCode {
         Command::Frames(args) => commands::frames::run(args, &mut out, &mut err),
         Command::Render(args) => commands::render::run(args, &mut out, &mut err),
         Command::Deps(args) => commands::deps::run(args, &mut out, &mut err),
+        Command::Filter(args) => commands::filter::run(args, &mut out, &mut err),
     };
     ExitCode::from(status as u8)
 }

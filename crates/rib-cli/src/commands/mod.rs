@@ -1,4 +1,5 @@
 pub mod deps;
+pub mod filter;
 pub mod fmt;
 pub mod frames;
 pub mod json;
