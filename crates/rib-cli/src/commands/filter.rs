@@ -6,7 +6,7 @@ use crate::pipeline::{self, Out, Sink};
 use crate::sinks::{Inline, InlineArgs};
 use crate::ExitStatus;
 use clap::{Arg, ArgAction, ArgMatches};
-use rib_ast::{Item, Request};
+use rib_ast::Item;
 use rib_filter::{BoundsOnly, Chain, Drop, Frames, Preview, Rename, Set};
 use rib_writer::blank::{blank_lines, BlankLines};
 use rib_writer::frames::FrameSet;
@@ -373,9 +373,4 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         return ExitStatus::Trouble;
     }
     status
-}
-
-/// Whether `r` is a request the chain may have added (no text of its own).
-pub fn added(r: &rib_ast::Spanned<Request>) -> bool {
-    r.span.file == u32::MAX
 }
