@@ -411,7 +411,7 @@ impl Collect {
             Request::Display(d) => {
                 let file = s(&d.name);
                 let file = file.strip_prefix('+').unwrap_or(&file);
-                // "framebuffer" is a window (RISpec 3.2 §4.1.? Display), as is PRMan's "it".
+                // The "framebuffer" display type shows the image rather than writing a file (RISpec 3.2, Display), as PRMan's "it" and X11 windows do.
                 let ty = d.type_.as_bytes();
                 if !matches!(ty, b"framebuffer" | b"it" | b"x11") {
                     self.named(Kind::Output, file, name, span, false);

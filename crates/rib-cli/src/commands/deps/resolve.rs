@@ -82,8 +82,8 @@ pub fn names_texture(param: &[u8], value: &str) -> bool {
 
 /// A search path as `Option "searchpath" "KIND"` sets it ([`SearchPath`]: `&` the previous value, `@` the
 /// default). Before the stream sets one, it is the default: the folders given on the command line, then the
-/// top file's folder (a renderer started in the scene's folder finds files there, as PRMan's default paths
-/// end in `.`).
+/// top file's folder (our choice: a renderer started in the scene's folder finds relative names there; the
+/// renderers' own default folders are not known here, so `--shader-path` and the like stand for them).
 pub struct Searched {
     path: SearchPath,
     default: Vec<PathBuf>,
