@@ -411,7 +411,8 @@ impl Collect {
             Request::Display(d) => {
                 let file = s(&d.name);
                 let file = file.strip_prefix('+').unwrap_or(&file);
-                // The "framebuffer" display type shows the image rather than writing a file (RISpec 3.2, Display), as PRMan's "it" and X11 windows do.
+                // The "framebuffer" display type shows the image rather than writing a file (RISpec 3.2,
+                // Display), as PRMan's "it" and X11 windows do.
                 let ty = d.type_.as_bytes();
                 if !matches!(ty, b"framebuffer" | b"it" | b"x11") {
                     self.named(Kind::Output, file, name, span, false);
