@@ -32,6 +32,13 @@ enum Command {
     Fmt(commands::fmt::Args),
     /// List the frames of a file with their byte ranges and request counts, or split them into files.
     Frames(commands::frames::Args),
+    /// List every file a stream needs, by kind (archives, shaders, textures, outputs, programs), with the
+    /// request that names each, whether it is there and the frames that need it. Never runs anything.
+    Deps(commands::deps::Args),
+    /// Rewrite a stream on its way to the renderer: rename shaders or textures, drop requests or parameters,
+    /// set options and attributes, scale for a preview, keep frames, inline archives, replace geometry with
+    /// its bound; applied in the order given, written as `rib fmt` writes it.
+    Filter(commands::filter::Args),
     /// Render every frame (or some) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
     /// Print a completion script for a shell (bash, zsh, fish, powershell, elvish), e.g.
@@ -83,6 +90,8 @@ fn main() -> ExitCode {
             Ok(()) => flushed(&mut out),
             Err(_) => rib_cli::ExitStatus::Trouble,
         },
+        Command::Deps(args) => commands::deps::run(args, &mut out, &mut err),
+        Command::Filter(args) => commands::filter::run(args, &mut out, &mut err),
     };
     ExitCode::from(status as u8)
 }
