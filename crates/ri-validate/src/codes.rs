@@ -601,11 +601,12 @@ codes! {
         right: "WorldBegin\nWorldEnd\nFrameBegin 2\nFrameEnd\n",
     }
     DUPLICATE_SHADING_NODE = "W0009" "duplicate-shading-node" Warning {
-        title: "A Bxdf or Pattern handle made twice in one block",
-        explanation: "Each Pattern and Bxdf node is known by its handle; a second node with the same handle in \
-            the same attribute block replaces the first, so references made before it and after it name \
+        title: "A Pattern handle made twice in one block",
+        explanation: "Each Pattern and Bxdf node is known by its handle; a second node with the handle of a \
+            Pattern in the same attribute block replaces it, so references made before it and after it name \
             different nodes. Usually a copy-and-paste slip. A node of the same handle in a nested block is \
-            not reported (it ends with that block).",
+            not reported (it ends with that block), nor a Bxdf given again under its handle (that is how a \
+            stream changes the current material between primitives).",
         wrong: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"b.tex\"]\nWorldEnd\n",
         right: "WorldBegin\nPattern \"PxrTexture\" \"tex1\" \"string filename\" [\"a.tex\"]\nPattern \"PxrTexture\" \"tex2\" \"string filename\" [\"b.tex\"]\nWorldEnd\n",
     }

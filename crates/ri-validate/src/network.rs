@@ -12,7 +12,8 @@ use rib_ast::{Declaration, ParamList, Span, Value};
 
 /// The nodes of each open attribute-saving block, innermost last (the first is the top level's).
 pub struct Network {
-    scopes: Vec<FxMap<Box<[u8]>, Span>>,
+    /// Each block's nodes: handle -> (where it was made, whether it is a Pattern).
+    scopes: Vec<FxMap<Box<[u8]>, (Span, bool)>>,
 }
 
 impl Default for Network {
@@ -36,10 +37,17 @@ impl Network {
         }
     }
 
-    /// `Pattern "name" "handle"` or `Bxdf "name" "handle"`: W0009 when the block already has that handle.
+    /// `Pattern "name" "handle"` or `Bxdf "name" "handle"`: W0009 when the block already has that handle and
+    /// one of the two is a Pattern. A Bxdf given again under its handle is how a script changes the current
+    /// material between primitives (RenderMan's own teaching scripts write `Bxdf "PxrDisney" "bxdf"` before
+    /// each object), so two Bxdfs of one handle are not reported.
     pub fn define(&mut self, request: &str, handle: &[u8], span: Span, out: &mut Vec<Diagnostic>) {
         let scope = self.scopes.last_mut().expect("top-level scope");
-        if let Some(first) = scope.insert(Box::from(handle), span) {
+        let pattern = request == "Pattern";
+        if let Some((first, first_pattern)) = scope.insert(Box::from(handle), (span, pattern)) {
+            if !pattern && !first_pattern {
+                return;
+            }
             let h = String::from_utf8_lossy(handle);
             out.push(
                 Diagnostic::new(

@@ -84,15 +84,21 @@ fn an_unreadable_archive_or_a_recorded_one_may_have_made_the_node() {
 }
 
 #[test]
-fn a_node_handle_twice_in_one_block_is_a_warning() {
+fn a_pattern_handle_twice_in_one_block_is_a_warning() {
     check(&format!("WorldBegin\n{TEX}{TEX}WorldEnd\n"), &["W0009"]);
     check(
         &format!("WorldBegin\n{TEX}AttributeBegin\n{TEX}AttributeEnd\nAttributeBegin\n{TEX}AttributeEnd\nWorldEnd\n"),
         &[],
     );
     check(
-        "WorldBegin\nBxdf \"PxrDiffuse\" \"m\"\nBxdf \"PxrSurface\" \"m\"\nWorldEnd\n",
+        &format!("WorldBegin\n{TEX}Bxdf \"PxrSurface\" \"tex1\"\nWorldEnd\n"),
         &["W0009"],
+    );
+    // A Bxdf given again under its handle changes the current material, as RenderMan's teaching scripts do
+    // before each object: not reported.
+    check(
+        "WorldBegin\nBxdf \"PxrDisney\" \"bxdf\"\nSphere 1 -1 1 360\nBxdf \"PxrDisney\" \"bxdf\" \"float metallic\" [0.6]\nSphere 1 -1 1 360\nWorldEnd\n",
+        &[],
     );
 }
 
