@@ -1,7 +1,7 @@
 //! `--bounds-only`: each primitive replaced by a box, its bound in object space (a stand-in for a layout or
 //! a quick look at a heavy scene).
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::{Item, Param, ParamList, PointsPolygons, Request, Value};
 
 /// Replaces each primitive whose bound is known by a box (a PointsPolygons of six quads) over that bound: the

@@ -1,6 +1,6 @@
 //! `--drop REQUEST[:NAME[:PARAM]]`: requests, or parameters of them, left out by name.
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::{Item, Request, RequestId};
 
 /// Leaves out requests or parameters:

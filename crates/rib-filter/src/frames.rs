@@ -1,6 +1,6 @@
 //! `--frames LIST`: the frames kept (and everything outside frame blocks), as `rib fmt --frames` keeps them.
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::Item;
 use rib_writer::frames::{FrameFilter, FrameSet};
 

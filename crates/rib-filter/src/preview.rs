@@ -1,6 +1,6 @@
 //! `--preview F`: a quick look: the resolution and the pixel samples scaled by F.
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::{Item, Request};
 
 /// Scales every Format's resolution (to at least 1 pixel) and every PixelSamples (to at least 1 sample a

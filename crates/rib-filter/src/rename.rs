@@ -1,6 +1,6 @@
 //! `--rename KIND:OLD=NEW`: a shader of a kind, or a texture, renamed wherever the stream names it.
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::{Item, RString, Request, Value};
 
 /// What a rename applies to.

@@ -1,6 +1,6 @@
 //! `--set REQUEST`: an option or attribute set (or overridden) wherever it applies.
 
-use crate::Filter;
+use crate::filter::Filter;
 use rib_ast::{Item, ParamList, Request, RequestId, Spanned};
 
 /// Sets a request's value for the whole stream.
