@@ -10,10 +10,13 @@ use crate::diagnostic::{position, Diagnostic};
 use rib_ast::fxhash::FxMap;
 use rib_ast::{Declaration, ParamList, Span, Value};
 
+/// A block's nodes: handle -> (where it was made, whether it is a Pattern).
+type Nodes = FxMap<Box<[u8]>, (Span, bool)>;
+
 /// The nodes of each open attribute-saving block, innermost last (the first is the top level's).
 pub struct Network {
-    /// Each block's nodes: handle -> (where it was made, whether it is a Pattern).
-    scopes: Vec<FxMap<Box<[u8]>, (Span, bool)>>,
+    /// Each block's nodes.
+    scopes: Vec<Nodes>,
 }
 
 impl Default for Network {
