@@ -61,6 +61,33 @@ fn a_frame_without_frame_end_says_so() {
     );
 }
 
+#[test]
+fn json_lists_the_same_frames_for_each_file() {
+    let f = corpus("frames-three-and-shared.rib");
+    let out = rib(
+        &["frames", "--json", &f, "-"],
+        b"FrameBegin 1\nFrameEnd\nFrameBegin 2\n",
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v,
+        serde_json::json!([
+            {"file": f, "frames": [
+                {"number": 3, "start": 285, "end": 424, "requests": 8, "closed": true},
+                {"number": 5, "start": 479, "end": 635, "requests": 9, "closed": true},
+                {"number": 9, "start": 636, "end": 758, "requests": 7, "closed": true},
+            ]},
+            {"file": "<stdin>", "frames": [
+                {"number": 1, "start": 0, "end": 21, "requests": 2, "closed": true},
+                {"number": 2, "start": 22, "end": 34, "requests": 1, "closed": false},
+            ]},
+        ])
+    );
+    let out = rib(&["frames", "--json", "--split", "x", &f], b"");
+    assert_eq!(out.status.code(), Some(2));
+}
+
 /// Each split file holds its frame and every request outside all frame blocks, in stream order.
 fn check_split(original: &str, dir: &Path, names: &[String]) {
     let all = requests(&std::fs::read(original).unwrap());

@@ -21,6 +21,10 @@ pub struct Args {
     /// outside all frame blocks, formatted, as DIR/NAME.FRAME.rib.
     #[arg(long, value_name = "DIR")]
     pub split: Option<PathBuf>,
+    /// Print the frames as JSON: an array with one object a file (`file`, `frames`: each frame's `number`,
+    /// `start`, `end`, `requests` and `closed`).
+    #[arg(long, conflicts_with = "split")]
+    pub json: bool,
 }
 
 /// One frame block of a stream.
@@ -123,6 +127,7 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         return status;
     }
     let mut status = ExitStatus::Clean;
+    let mut all = Vec::new();
     for f in &args.files {
         let inp = match input::open(f) {
             Ok(i) => i,
@@ -136,9 +141,45 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus 
         if errors {
             status = status.max(ExitStatus::Errors);
         }
-        let _ = list(out, &inp.name, &frames);
+        if args.json {
+            all.push((inp.name, frames));
+        } else {
+            let _ = list(out, &inp.name, &frames);
+        }
+    }
+    if args.json {
+        let _ = out
+            .write_all(to_json(&all).as_bytes())
+            .and_then(|()| out.flush());
     }
     status
+}
+
+/// `--json`: `[{"file":..., "frames":[{"number":1,"start":0,"end":103,"requests":7,"closed":true}, ...]}, ...]`.
+fn to_json(all: &[(String, Vec<Frame>)]) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::from("[");
+    for (i, (name, frames)) in all.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push_str("{\"file\":");
+        crate::json::push_str(&mut out, name);
+        out.push_str(",\"frames\":[");
+        for (k, f) in frames.iter().enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            let _ = write!(
+                out,
+                "{{\"number\":{},\"start\":{},\"end\":{},\"requests\":{},\"closed\":{}}}",
+                f.number, f.start, f.end, f.requests, f.closed
+            );
+        }
+        out.push_str("]}");
+    }
+    out.push_str("]\n");
+    out
 }
 
 fn list(out: &mut dyn Write, name: &str, frames: &[Frame]) -> io::Result<()> {
