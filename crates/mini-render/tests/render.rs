@@ -883,3 +883,40 @@ fn normals_go_through_the_inverse_transpose_under_non_uniform_scale() {
     }
     assert!(checked >= 15, "{checked}");
 }
+
+#[test]
+fn a_light_made_before_world_begin_lights_the_world_and_ends_with_its_frame() {
+    // A distant light along +z made in camera space before WorldBegin, and the same light made in the world
+    // (the world is 5 units in front of the camera): the same image. Before, the first was dropped and the
+    // sphere rendered black.
+    let scene = |before: &str, inside: &str| {
+        format!(
+            "FrameBegin 1\nFormat 32 32 1\nProjection \"orthographic\"\nScreenWindow -2 2 -2 2\n{before}\
+             Translate 0 0 5\nWorldBegin\n{inside}Surface \"matte\"\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n"
+        )
+    };
+    let light = |from: &str, to: &str| {
+        format!("LightSource \"distantlight\" 1 \"from\" [{from}] \"to\" [{to}]\n")
+    };
+    let before = render(&scene(&light("0 0 0", "0 0 1"), ""));
+    let inside = render(&scene("", &light("0 0 -5", "0 0 -4")));
+    let centre = before.image.pixel(16, 16);
+    assert!(centre[0] > 0.9, "{centre:?}");
+    assert_eq!(before.image.rgba, inside.image.rgba);
+
+    // Made before the first world of a frame, it lights the second too; the next frame has it no more.
+    let two_worlds = format!(
+        "FrameBegin 1\nFormat 8 8 1\nProjection \"orthographic\"\n{}Translate 0 0 5\n\
+         WorldBegin\nSurface \"matte\"\nSphere 1 -1 1 360\nWorldEnd\n\
+         WorldBegin\nSurface \"matte\"\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n\
+         FrameBegin 2\nFormat 8 8 1\nProjection \"orthographic\"\nTranslate 0 0 5\n\
+         WorldBegin\nSurface \"matte\"\nSphere 1 -1 1 360\nWorldEnd\nFrameEnd\n",
+        light("0 0 0", "0 0 1")
+    );
+    let frames = render_bytes(two_worlds.as_bytes(), Settings::default()).expect("renders");
+    let lit: Vec<bool> = frames
+        .iter()
+        .map(|f| f.image.pixel(4, 4)[0] > 0.5)
+        .collect();
+    assert_eq!(lit, [true, true, false]);
+}

@@ -100,6 +100,10 @@ pub(crate) struct State {
     /// shared by the primitives after it that have the same.
     light_cache: Option<LightCache>,
     light_handles: HashMap<Handle, usize>,
+    /// At each open FrameBegin and WorldBegin: the lights made before it and their handles, which is what
+    /// is left when its block ends. A light made before WorldBegin lights that world (the RenderMan
+    /// Companion's examples put LightSource in the frame, before WorldBegin).
+    light_bases: Vec<(usize, HashMap<Handle, usize>)>,
     objects: HashMap<Handle, Arc<Object>>,
     recording: Option<(Handle, Object, M4)>,
     motion: Option<MotionBlock>,
@@ -143,6 +147,7 @@ impl State {
             moving_lights: false,
             light_cache: None,
             light_handles: HashMap::new(),
+            light_bases: Vec::new(),
             objects: HashMap::new(),
             recording: None,
             motion: None,
@@ -194,12 +199,15 @@ impl State {
                 self.frame = Some(fb.frame);
                 self.frame_options.push(self.options.clone());
                 self.push(true);
+                self.light_bases
+                    .push((self.lights.len(), self.light_handles.clone()));
             }
             Request::FrameEnd(_) => {
                 if let Some(o) = self.frame_options.pop() {
                     self.options = o;
                 }
                 self.pop();
+                self.end_lights();
                 self.frame = None;
             }
             Request::WorldBegin(_) => {
@@ -216,16 +224,16 @@ impl State {
                     .as_ref()
                     .is_none_or(|f| f.contains(number));
                 self.prims.clear();
-                self.lights.clear();
-                self.clear_light_keys();
-                self.light_handles.clear();
+                self.light_bases
+                    .push((self.lights.len(), self.light_handles.clone()));
             }
             Request::WorldEnd(_) => {
                 self.in_world = false;
                 self.pop();
                 let prims = std::mem::take(&mut self.prims);
-                let lights = std::mem::take(&mut self.lights);
-                self.clear_light_keys();
+                // The frame's lights made before this world stay for the next one.
+                let lights = self.lights.clone();
+                self.end_lights();
                 self.objects.clear();
                 if self.active {
                     return Some(self.scene(prims, lights));

@@ -227,9 +227,13 @@ impl State {
     }
 
     /// Forgets the moving lights (a new world).
-    pub(super) fn clear_light_keys(&mut self) {
-        self.light_keys.clear();
-        self.moving_lights = false;
+    /// The end of a FrameBegin or WorldBegin block: the lights made inside it go, those made before stay.
+    pub(super) fn end_lights(&mut self) {
+        let (base, handles) = self.light_bases.pop().unwrap_or_default();
+        self.lights.truncate(base);
+        self.light_keys.truncate(base);
+        self.light_handles = handles;
+        self.moving_lights = self.light_keys.iter().any(Option::is_some);
         self.light_cache = None;
     }
 
