@@ -3,6 +3,7 @@
 
 pub mod atomic;
 pub mod commands;
+pub mod diff;
 pub mod input;
 pub mod json;
 pub mod pipeline;

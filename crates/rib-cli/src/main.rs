@@ -33,6 +33,9 @@ enum Command {
     Frames(commands::frames::Args),
     /// Render every frame (or one) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
+    /// Compare two files as typed requests (numbers by value, comments and layout ignored), aligned by block
+    /// structure; exit 0 when they are the same, 1 when they differ, 2 when one cannot be read.
+    Diff(commands::diff::Args),
 }
 
 /// mimalloc: `rib fmt` frees each batch of requests long after allocating it (after the formatting threads
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(args, &mut out, &mut err),
         Command::Frames(args) => commands::frames::run(args, &mut out, &mut err),
         Command::Render(args) => commands::render::run(args, &mut out, &mut err),
+        Command::Diff(args) => commands::diff::run(args, &mut out, &mut err),
     };
     ExitCode::from(status as u8)
 }

@@ -1,3 +1,4 @@
+pub mod diff;
 pub mod fmt;
 pub mod frames;
 pub mod json;
