@@ -18,6 +18,9 @@ use rib_ast::{BlockKind, BlockRole, Request, Spanned};
 use std::collections::VecDeque;
 use std::io;
 
+#[cfg(test)]
+mod tests;
+
 /// The blocks of one side read so far, by hash: their indices among the children read.
 type Seen = FxMap<u64, Vec<usize>>;
 
@@ -151,6 +154,7 @@ pub fn diff_in_windows(
             pos: 0,
         },
         kinds: Vec::new(),
+        kept: Kept::default(),
         ctx: Ctx {
             tol,
             path: Vec::new(),
@@ -172,7 +176,67 @@ struct Engine<'e, A, B> {
     b: Side<B>,
     /// The kinds of the blocks open on both sides (`ctx.path` holds their opening requests).
     kinds: Vec<BlockKind>,
+    kept: Kept,
     ctx: Ctx<'e>,
+}
+
+/// The requests read in lockstep since the opening of the outermost open block that is still small (at most
+/// [`KEPT_REQUESTS`] requests and [`KEPT_BYTES`] bytes of input so far): where the streams differ inside it,
+/// they are aligned from that block on, as one child of its enclosing block, so that a block inserted before
+/// one that opens alike (AttributeBegin before AttributeBegin) is one insertion, not changes inside the other.
+#[derive(Default)]
+struct Kept {
+    /// The index in `kinds` of the block the kept requests start with.
+    level: Option<usize>,
+    a: Vec<Req>,
+    b: Vec<Req>,
+    /// Where each open block from `level` on opens, in `a` and `b`.
+    opens: Vec<usize>,
+    bytes: u64,
+}
+
+/// The most requests [`Kept`] holds.
+pub const KEPT_REQUESTS: usize = 1 << 14;
+/// The most bytes of input [`Kept`] holds.
+pub const KEPT_BYTES: u64 = 1 << 22;
+
+impl Kept {
+    /// A pair of requests read in lockstep, at block depth `depth` after them; `opened`/`closed`: what it did.
+    fn push(&mut self, x: &Req, y: &Req, depth: usize, opened: bool, closed: bool) {
+        if opened && self.level.is_none() {
+            self.level = Some(depth - 1);
+        }
+        let Some(level) = self.level else {
+            return;
+        };
+        if opened {
+            self.opens.push(self.a.len());
+        }
+        self.bytes += x.span.len.max(y.span.len);
+        self.a.push(x.clone());
+        self.b.push(y.clone());
+        if closed {
+            self.opens.pop();
+            if depth == level {
+                *self = Kept::default();
+                return;
+            }
+        }
+        // Too much: keep from the next block in instead (or nothing).
+        while self.level.is_some() && (self.a.len() > KEPT_REQUESTS || self.bytes > KEPT_BYTES) {
+            if self.opens.len() <= 1 {
+                *self = Kept::default();
+                break;
+            }
+            let from = self.opens[1];
+            self.a.drain(..from);
+            self.b.drain(..from);
+            self.opens.remove(0);
+            self.opens.iter_mut().for_each(|o| *o -= from);
+            self.level = self.level.map(|l| l + 1);
+            self.bytes = self.a.iter().map(|r| r.span.len).sum();
+        }
+    }
 }
 
 impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
@@ -193,9 +257,12 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
             };
             let before = self.kinds.len();
             nest(&mut self.kinds, role(&x.value));
-            if self.kinds.len() > before {
+            let depth = self.kinds.len();
+            self.kept
+                .push(&x, &y, depth, depth > before, depth < before);
+            if depth > before {
                 self.ctx.path.push((x, y));
-            } else if self.kinds.len() < before {
+            } else if depth < before {
                 self.ctx.path.pop();
             }
         }
@@ -204,6 +271,13 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
     /// The streams differ here: read the rest of the enclosing block's children on both sides until they are
     /// in step again, and say what changed.
     fn resolve(&mut self) -> io::Result<()> {
+        let kept = std::mem::take(&mut self.kept);
+        if let Some(level) = kept.level {
+            self.a.unread(kept.a);
+            self.b.unread(kept.b);
+            self.kinds.truncate(level);
+            self.ctx.path.truncate(level);
+        }
         let enclosing = self.kinds.last().copied();
         let (mut ba, mut bb) = (Buf::new(self.a.pos), Buf::new(self.b.pos));
         let (mut na, mut nb): (Vec<Node>, Vec<Node>) = (Vec::new(), Vec::new());
@@ -270,6 +344,7 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
             _ => false,
         };
         self.kinds.pop();
+        self.kept = Kept::default();
         let (pa, pb) = (self.a.pos, self.b.pos);
         self.ctx.path.pop();
         if alike {
@@ -304,8 +379,8 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
         })
     }
 
-    /// The children before nodes `i` of `a` and `j` of `b` are aligned; from those two on, the streams are
-    /// read again.
+    /// The children before nodes `i` of `a` and `j` of `b` are aligned; from those two on (or the end of what
+    /// was read), the streams are read again.
     fn cut(
         &mut self,
         mut ba: Buf,
@@ -315,7 +390,9 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
         nb: &[Node],
         j: usize,
     ) -> io::Result<()> {
-        let (ea, eb) = (na[i].start, nb[j].start);
+        let at =
+            |buf: &Buf, nodes: &[Node], k: usize| nodes.get(k).map_or(buf.reqs.len(), |n| n.start);
+        let (ea, eb) = (at(&ba, na, i), at(&bb, nb, j));
         self.ctx.children(
             Run {
                 buf: &ba,
@@ -333,14 +410,15 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
         Ok(())
     }
 
-    /// [`WINDOW`] children read with no block to resynchronize on: align them, and read again from their last
-    /// common child; when that is in the first half (or there is none), go on after them all, so that each
-    /// window moves on by half a window at least.
+    /// [`WINDOW`] children read with no block to resynchronize on: align them, and read again after their
+    /// last common child; when that is in the first half of both windows (or there is none), what follows it
+    /// has nothing in common within the windows: go on after them all, so that each window moves on by half a
+    /// window at least.
     fn window(&mut self, ba: Buf, na: &[Node], bb: Buf, nb: &[Node]) -> io::Result<()> {
         let runs = align::node_runs(self.ctx.tol, &ba, na, &bb, nb);
         match runs.last() {
-            Some(&(x, y, _)) if 2 * x >= self.window || 2 * y >= self.window => {
-                self.cut(ba, na, x, bb, nb, y)
+            Some(&(x, y, n)) if 2 * (x + n) >= self.window || 2 * (y + n) >= self.window => {
+                self.cut(ba, na, x + n, bb, nb, y + n)
             }
             _ => {
                 let (end_a, end_b) = (ba.reqs.len(), bb.reqs.len());
