@@ -123,6 +123,25 @@ impl<I: Iterator<Item = Req>> Side<I> {
     }
 }
 
+/// How much the diff holds: [`WINDOW`], [`KEPT_REQUESTS`] and [`KEPT_BYTES`] by default (the tests make them
+/// small, to take every path on small streams).
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    pub window: usize,
+    pub kept_requests: usize,
+    pub kept_bytes: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            window: WINDOW,
+            kept_requests: KEPT_REQUESTS,
+            kept_bytes: KEPT_BYTES,
+        }
+    }
+}
+
 /// Compares two streams of requests, handing each change to `emit` in stream order.
 pub fn diff(
     a: impl Iterator<Item = Req>,
@@ -130,19 +149,19 @@ pub fn diff(
     tol: Tolerance,
     emit: &mut dyn FnMut(&Change) -> io::Result<()>,
 ) -> io::Result<Summary> {
-    diff_in_windows(a, b, tol, WINDOW, emit)
+    diff_with(a, b, tol, Limits::default(), emit)
 }
 
-/// [`diff`] reading at most `window` children of a differing block at a time (the tests make it small).
-pub fn diff_in_windows(
+/// [`diff`] within other [`Limits`].
+pub fn diff_with(
     a: impl Iterator<Item = Req>,
     b: impl Iterator<Item = Req>,
     tol: Tolerance,
-    window: usize,
+    limits: Limits,
     emit: &mut dyn FnMut(&Change) -> io::Result<()>,
 ) -> io::Result<Summary> {
     let mut e = Engine {
-        window: window.max(1),
+        window: limits.window.max(1),
         a: Side {
             iter: a.fuse(),
             queue: VecDeque::new(),
@@ -155,6 +174,7 @@ pub fn diff_in_windows(
         },
         kinds: Vec::new(),
         kept: Kept::default(),
+        limits,
         ctx: Ctx {
             tol,
             path: Vec::new(),
@@ -177,11 +197,12 @@ struct Engine<'e, A, B> {
     /// The kinds of the blocks open on both sides (`ctx.path` holds their opening requests).
     kinds: Vec<BlockKind>,
     kept: Kept,
+    limits: Limits,
     ctx: Ctx<'e>,
 }
 
 /// The requests read in lockstep since the opening of the outermost open block that is still small (at most
-/// [`KEPT_REQUESTS`] requests and [`KEPT_BYTES`] bytes of input so far): where the streams differ inside it,
+/// [`KEPT_REQUESTS`] requests and [`KEPT_BYTES`] bytes of input so far, by default): where the streams differ inside it,
 /// they are aligned from that block on, as one child of its enclosing block, so that a block inserted before
 /// one that opens alike (AttributeBegin before AttributeBegin) is one insertion, not changes inside the other.
 #[derive(Default)]
@@ -202,7 +223,14 @@ pub const KEPT_BYTES: u64 = 1 << 22;
 
 impl Kept {
     /// A pair of requests read in lockstep, at block depth `depth` after them; `opened`/`closed`: what it did.
-    fn push(&mut self, x: &Req, y: &Req, depth: usize, opened: bool, closed: bool) {
+    fn push(
+        &mut self,
+        x: &Req,
+        y: &Req,
+        depth: usize,
+        (opened, closed): (bool, bool),
+        limits: &Limits,
+    ) {
         if opened && self.level.is_none() {
             self.level = Some(depth - 1);
         }
@@ -223,7 +251,9 @@ impl Kept {
             }
         }
         // Too much: keep from the next block in instead (or nothing).
-        while self.level.is_some() && (self.a.len() > KEPT_REQUESTS || self.bytes > KEPT_BYTES) {
+        while self.level.is_some()
+            && (self.a.len() > limits.kept_requests || self.bytes > limits.kept_bytes)
+        {
             if self.opens.len() <= 1 {
                 *self = Kept::default();
                 break;
@@ -258,8 +288,8 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
             let before = self.kinds.len();
             nest(&mut self.kinds, role(&x.value));
             let depth = self.kinds.len();
-            self.kept
-                .push(&x, &y, depth, depth > before, depth < before);
+            let did = (depth > before, depth < before);
+            self.kept.push(&x, &y, depth, did, &self.limits);
             if depth > before {
                 self.ctx.path.push((x, y));
             } else if depth < before {

@@ -13,11 +13,15 @@ fn reqs(text: &str) -> Vec<Req> {
 fn changes_in_windows(a: &str, b: &str, tol: f64, window: usize) -> Vec<String> {
     let mut v = Vec::new();
     let name = |r: &Req| String::from_utf8_lossy(r.value.name()).into_owned();
-    let summary = diff_in_windows(
+    let limits = Limits {
+        window,
+        ..Limits::default()
+    };
+    let summary = diff_with(
         reqs(a).into_iter(),
         reqs(b).into_iter(),
         Tolerance(tol),
-        window,
+        limits,
         &mut |c| {
             let sign = if c.op == Op::Delete { '-' } else { '+' };
             let path: Vec<String> = c.path.iter().map(|(x, _)| name(x)).collect();
