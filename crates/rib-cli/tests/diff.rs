@@ -184,10 +184,10 @@ fn inputs_that_cannot_be_opened_exit_2() {
     let (code, out, err) = diff_in(dir.path(), &["a.rib", "missing.rib"], b"");
     assert_eq!((code, out.as_str()), (2, ""));
     assert!(err.starts_with("rib: missing.rib: "), "{err}");
-    let (code, _, err) = diff_in(dir.path(), &["-", "-"], b"");
-    assert_eq!(code, 2);
+    let o = rib(&["diff", "-", "-"], b"");
+    assert_eq!(o.status.code(), Some(2));
     assert_eq!(
-        err,
+        text(&o.stderr),
         "rib diff: only one of A and B can be standard input (-)\n"
     );
 }
