@@ -225,8 +225,8 @@ impl Kept {
     /// A pair of requests read in lockstep, at block depth `depth` after them; `opened`/`closed`: what it did.
     fn push(
         &mut self,
-        x: &Req,
-        y: &Req,
+        x: Req,
+        y: Req,
         depth: usize,
         (opened, closed): (bool, bool),
         limits: &Limits,
@@ -241,8 +241,8 @@ impl Kept {
             self.opens.push(self.a.len());
         }
         self.bytes += x.span.len.max(y.span.len);
-        self.a.push(x.clone());
-        self.b.push(y.clone());
+        self.a.push(x);
+        self.b.push(y);
         if closed {
             self.opens.pop();
             if depth == level {
@@ -288,13 +288,13 @@ impl<A: Iterator<Item = Req>, B: Iterator<Item = Req>> Engine<'_, A, B> {
             let before = self.kinds.len();
             nest(&mut self.kinds, role(&x.value));
             let depth = self.kinds.len();
-            let did = (depth > before, depth < before);
-            self.kept.push(&x, &y, depth, did, &self.limits);
             if depth > before {
-                self.ctx.path.push((x, y));
+                self.ctx.path.push((x.clone(), y.clone()));
             } else if depth < before {
                 self.ctx.path.pop();
             }
+            let did = (depth > before, depth < before);
+            self.kept.push(x, y, depth, did, &self.limits);
         }
     }
 
