@@ -4,8 +4,8 @@
 //! opening request, so that a block changed inside is shown as the changes inside it, and a block inserted
 //! whole as one insertion.
 
+use super::change::{Change, Op, Req};
 use super::compare::{same, skeleton, Tolerance};
-use super::{Change, Op, Req};
 use rib_ast::{BlockKind, BlockRole, Request};
 use std::hash::Hasher;
 use std::io;

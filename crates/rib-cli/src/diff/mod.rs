@@ -1,20 +1,24 @@
 //! A semantic diff of two request streams (`rib diff`): requests compared as typed values ([`compare`]),
-//! aligned by block structure ([`align`]).
+//! aligned by block structure (`align.rs`), as [`Change`]s.
 //!
-//! Both streams are read in lockstep while their requests are the same, holding nothing. Where they differ,
-//! the rest of the enclosing block's children are read on both sides, one child (a request or a whole
+//! Both streams are read in lockstep while their requests are the same, holding only the requests of the
+//! outermost small block entered ([`KEPT_REQUESTS`], [`KEPT_BYTES`]: a difference inside it is aligned from
+//! its start, as one child of its own enclosing block). Where they differ, the rest of the enclosing block's
+//! children are read on both sides, one child (a request or a whole
 //! block) at a time, until either a block of one side matches a block already read on the other (the streams
 //! are in step again: what was read before it is aligned, and the rest is read again in lockstep), or both
 //! blocks end, or [`WINDOW`] children were read (aligned as they are, the children from their last common one
 //! on read again). Memory is bounded by the largest differing block, and by [`WINDOW`] children of it.
 
 mod align;
+mod change;
 pub mod compare;
 
 use align::{nest, role, Buf, Ctx, Node, Run};
+pub use change::{Change, Op, Req};
 pub use compare::Tolerance;
 use rib_ast::fxhash::FxMap;
-use rib_ast::{BlockKind, BlockRole, Request, Spanned};
+use rib_ast::{BlockKind, BlockRole};
 use std::collections::VecDeque;
 use std::io;
 
@@ -24,33 +28,8 @@ mod tests;
 /// The blocks of one side read so far, by hash: their indices among the children read.
 type Seen = FxMap<u64, Vec<usize>>;
 
-/// A request with its span, as the stream gives it.
-pub type Req = Spanned<Request>;
-
 /// At most this many children of a differing block are read on each side before they are aligned.
 pub const WINDOW: usize = 4096;
-
-/// What a change does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Op {
-    /// Requests of the first stream that the second does not have.
-    Delete,
-    /// Requests of the second stream that the first does not have.
-    Insert,
-}
-
-/// One change: requests of one side, whole nodes (a request, or a block with all of it).
-pub struct Change<'a> {
-    pub op: Op,
-    /// The index in the first stream's requests of the first one deleted, or of the one an insertion goes
-    /// before.
-    pub at_a: usize,
-    /// The same in the second stream: of the first one inserted, or of the one a deletion's place is before.
-    pub at_b: usize,
-    pub requests: &'a [Req],
-    /// The blocks the change is in, outermost first: the opening request of each side.
-    pub path: &'a [(Req, Req)],
-}
 
 /// What a diff found: requests deleted and inserted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -216,9 +195,9 @@ struct Kept {
     bytes: u64,
 }
 
-/// The most requests [`Kept`] holds.
+/// The most requests held while read in lockstep (`Kept`).
 pub const KEPT_REQUESTS: usize = 1 << 14;
-/// The most bytes of input [`Kept`] holds.
+/// The most bytes of input held while read in lockstep (`Kept`).
 pub const KEPT_BYTES: u64 = 1 << 22;
 
 impl Kept {
