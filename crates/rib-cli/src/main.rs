@@ -41,6 +41,9 @@ enum Command {
     Filter(commands::filter::Args),
     /// Render every frame (or some) to its Display outputs with the bundled micro-renderer.
     Render(commands::render::Args),
+    /// Compare two files as typed requests (numbers by value, comments and layout ignored), aligned by block
+    /// structure; exit 0 when they are the same, 1 when they differ, 2 when one cannot be read.
+    Diff(commands::diff::Args),
     /// Print a completion script for a shell (bash, zsh, fish, powershell, elvish), e.g.
     /// `rib completions bash > ~/.local/share/bash-completion/completions/rib`.
     Completions {
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::Fmt(args) => commands::fmt::run(args, &mut out, &mut err),
         Command::Frames(args) => commands::frames::run(args, &mut out, &mut err),
         Command::Render(args) => commands::render::run(args, &mut out, &mut err),
+        Command::Diff(args) => commands::diff::run(args, &mut out, &mut err),
         Command::Completions { shell } => {
             // Into memory first: `generate` panics when its writer fails (`rib completions bash | head`).
             let mut script = Vec::new();

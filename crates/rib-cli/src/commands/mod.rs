@@ -1,4 +1,5 @@
 pub mod deps;
+pub mod diff;
 pub mod filter;
 pub mod fmt;
 pub mod frames;
