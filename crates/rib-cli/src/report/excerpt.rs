@@ -200,11 +200,14 @@ impl Reread {
         }
         let mut windows = Vec::new();
         for (start, line, end) in merged {
-            windows.push(Window {
-                start,
-                line,
-                data: self.read_at(start, end - start)?,
-            });
+            let mut data = self.read_at(start, end - start)?;
+            // A lone CR ends a line for the lexer (old Mac files); miette splits lines at LF only.
+            for i in 0..data.len() {
+                if data[i] == b'\r' && data.get(i + 1) != Some(&b'\n') {
+                    data[i] = b'\n';
+                }
+            }
+            windows.push(Window { start, line, data });
         }
         let mut x = Excerpt {
             name: name.to_string(),
