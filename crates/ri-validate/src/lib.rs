@@ -19,6 +19,7 @@
 //! Architecture invariant: it never changes or drops a request, and it knows requests only through the
 //! `rib_ast::REQUESTS` table (modes, block roles, flags) and the typed request structs.
 
+mod blocks;
 pub mod codes;
 mod counts;
 pub mod diagnostic;

@@ -2,6 +2,7 @@
 //! live light and object handles, the open motion block, the token dictionary) and learns every request's
 //! modes, block role and flags from `rib_ast::REQUESTS`: no request name is listed here.
 
+use crate::blocks::{mode_of, Open, Stack};
 use crate::codes::{
     ELSE_WITHOUT_IF, NESTED_MOTION, NOT_IN_OBJECT, OPTION_IN_WORLD, OUTSIDE_WORLD,
     OVERLAPPING_BLOCKS, UNCLOSED_BLOCK, UNKNOWN_LIGHT, UNKNOWN_OBJECT, UNKNOWN_REQUEST,
@@ -31,26 +32,6 @@ pub struct Options {
     pub fragment: bool,
     /// Whose predeclared option and attribute tokens to accept (`rib lint --dialect`).
     pub dialect: Dialect,
-}
-
-/// One open block.
-#[derive(Debug)]
-struct Open {
-    kind: BlockKind,
-    /// Where its Begin stands.
-    span: Span,
-    begin: &'static str,
-    /// The world a fragment starts in: never reported, never needs closing.
-    implied: bool,
-    /// For If blocks: an Else was seen.
-    else_seen: bool,
-    motion: Option<Box<Motion>>,
-    /// ColorSamples' count when the block opened (FrameEnd restores the options, the seed's FrameBegin).
-    ncomps: u32,
-    /// The Basis steps when the block opened (restored at the End of an attribute-saving block).
-    steps: Option<(u32, u32)>,
-    /// The depth of the ScopedCoordinateSystem stack when the block opened (restored likewise).
-    coordsys: usize,
 }
 
 /// A light or object handle as a key. RIB-FACTS §1.7 rule 7 / §8 item 18: `1` and `"1"` are one handle here,
@@ -99,7 +80,7 @@ impl Handles {
 }
 
 pub struct Validator {
-    stack: Vec<Open>,
+    stack: Stack,
     /// Whether the stream is read as a fragment (given, or decided by its first deciding request).
     fragment: bool,
     /// Whether the fragment question is settled.
@@ -138,7 +119,7 @@ pub struct Validator {
 impl Validator {
     pub fn new(options: Options) -> Self {
         let mut v = Validator {
-            stack: Vec::new(),
+            stack: Stack::default(),
             fragment: false,
             decided: false,
             level: 0,
@@ -176,6 +157,12 @@ impl Validator {
         self.names_opaque = true;
     }
 
+    /// Blocks of the stack read so far (the test that holds each request to constant work reads it).
+    #[cfg(test)]
+    pub(crate) fn stack_reads(&self) -> u64 {
+        self.stack.reads.get()
+    }
+
     /// Whether the stream is read as a fragment.
     pub fn is_fragment(&self) -> bool {
         self.fragment
@@ -202,20 +189,16 @@ impl Validator {
     fn enter_fragment(&mut self) {
         self.fragment = true;
         self.decided = true;
-        self.stack.insert(
+        self.stack.insert_bottom(Open::new(
+            BlockKind::World,
+            Span::default(),
+            "WorldBegin",
+            true,
+            None,
+            self.dict.ncomps,
+            None,
             0,
-            Open {
-                kind: BlockKind::World,
-                span: Span::default(),
-                begin: "WorldBegin",
-                implied: true,
-                else_seen: false,
-                motion: None,
-                ncomps: self.dict.ncomps,
-                steps: None,
-                coordsys: 0,
-            },
-        );
+        ));
         self.level += 1;
         // RIB-FACTS §4.2: the Basis steps are unknown in a fragment until a Basis request.
         if !self.basis_seen {
@@ -326,7 +309,8 @@ impl Validator {
 
     /// The stream has ended: blocks still open are reported at their Begin (RIB-FACTS §4.1).
     pub fn finish(&mut self, out: &mut Vec<Diagnostic>) {
-        for o in self.stack.drain(..) {
+        let open: Vec<Open> = self.stack.drain().collect();
+        for o in open {
             if o.implied {
                 continue;
             }
@@ -375,7 +359,7 @@ impl Validator {
             || (m.contains(Modes::B) && m.contains(Modes::W))
             || matches!(spec.block, BlockRole::End(_) | BlockRole::Middle(_))
             || self.archives > 0
-            || self.stack.iter().any(|o| o.kind == BlockKind::Object)
+            || self.stack.contains(BlockKind::Object)
         {
             return;
         }
@@ -385,27 +369,6 @@ impl Validator {
         }
     }
 
-    /// The innermost block that has a mode (Resource, If and Archive blocks are transparent), skipping a motion
-    /// block on top; and the innermost Frame, World or Object block. Both as mode bits (`B` at the top level).
-    fn context(&self) -> (Modes, Modes) {
-        let mut inner = None;
-        for o in self.stack.iter().rev() {
-            if let Some(m) = mode_of(o.kind) {
-                if o.kind == BlockKind::Motion && inner.is_none() {
-                    continue;
-                }
-                inner.get_or_insert(m);
-                if matches!(
-                    o.kind,
-                    BlockKind::Frame | BlockKind::World | BlockKind::Object
-                ) {
-                    return (inner.unwrap_or(m), m);
-                }
-            }
-        }
-        (inner.unwrap_or(Modes::B), Modes::B)
-    }
-
     /// RIB-FACTS §4.3 (the `modes` column) against the whole stack (§4.2: not only the innermost block), §4.5
     /// (options frozen at WorldBegin) and §4.3 "Forbidden inside ObjectBegin/ObjectEnd". One diagnostic at most.
     fn check_modes(&self, spec: &RequestSpec, span: Span, out: &mut Vec<Diagnostic>) {
@@ -413,20 +376,20 @@ impl Validator {
         if matches!(spec.block, BlockRole::End(_) | BlockRole::Middle(_)) {
             return;
         }
-        let (inner, base) = self.context();
+        let (inner, base) = self.stack.context();
         let m = spec.modes;
         let name = spec.name;
-        let world = self.stack.iter().any(|o| o.kind == BlockKind::World);
+        let world = self.stack.contains(BlockKind::World);
         // Houdini's exporter puts the camera's TransformBegin around WorldBegin; PRMan renders it, taking
         // the current transformation as the camera's.
         if spec.id == RequestId::WorldBegin
             && inner == Modes::T
-            && self.stack.iter().all(|o| {
-                matches!(
-                    o.kind,
-                    BlockKind::Transform | BlockKind::Frame | BlockKind::If | BlockKind::Resource
-                )
-            })
+            && self.stack.only(&[
+                BlockKind::Transform,
+                BlockKind::Frame,
+                BlockKind::If,
+                BlockKind::Resource,
+            ])
         {
             out.push(crate::dialect::warning(
                 span,
@@ -439,11 +402,7 @@ impl Validator {
             return;
         }
         if spec.is_option() && world {
-            let w = self
-                .stack
-                .iter()
-                .rfind(|o| o.kind == BlockKind::World)
-                .expect("world");
+            let w = self.stack.find(BlockKind::World).expect("world");
             let mut d = Diagnostic::new(
                 &OPTION_IN_WORLD,
                 span,
@@ -457,11 +416,7 @@ impl Validator {
             return;
         }
         if base == Modes::OB && !m.contains(Modes::OB) {
-            let o = self
-                .stack
-                .iter()
-                .rfind(|o| o.kind == BlockKind::Object)
-                .expect("object");
+            let o = self.stack.find(BlockKind::Object).expect("object");
             out.push(
                 Diagnostic::new(
                     &NOT_IN_OBJECT,
@@ -523,10 +478,19 @@ impl Validator {
 
     /// The span of the innermost open block with this mode, for a label.
     fn block_span(&self, mode: Modes) -> Option<(Span, String)> {
+        const KINDS: [BlockKind; 7] = [
+            BlockKind::Frame,
+            BlockKind::World,
+            BlockKind::Attribute,
+            BlockKind::Transform,
+            BlockKind::Solid,
+            BlockKind::Object,
+            BlockKind::Motion,
+        ];
+        let kind = KINDS.into_iter().find(|&k| mode_of(k) == Some(mode))?;
         self.stack
-            .iter()
-            .rev()
-            .find(|o| mode_of(o.kind) == Some(mode) && !o.implied)
+            .find(kind)
+            .filter(|o| !o.implied)
             .map(|o| (o.span, format!("the {} opened here", o.begin)))
     }
 
@@ -732,17 +696,16 @@ impl Validator {
         if saves_attributes(kind) {
             self.network.push();
         }
-        self.stack.push(Open {
+        self.stack.push(Open::new(
             kind,
             span,
-            begin: spec.name,
-            implied: false,
-            else_seen: false,
+            spec.name,
+            false,
             motion,
-            ncomps: self.dict.ncomps,
-            steps: self.steps,
-            coordsys: self.coordsys.mark(),
-        });
+            self.dict.ncomps,
+            self.steps,
+            self.coordsys.mark(),
+        ));
     }
 
     /// Pops the top block, ended by the request at `end`.
@@ -775,7 +738,7 @@ impl Validator {
 
     fn end(&mut self, kind: BlockKind, spec: &RequestSpec, span: Span, out: &mut Vec<Diagnostic>) {
         let name = spec.name;
-        let Some(depth) = self.stack.iter().rposition(|o| o.kind == kind) else {
+        let Some(depth) = self.stack.innermost(kind) else {
             if let Some(i) = self.overlap_closed.iter().position(|&k| k == kind) {
                 // Already reported by the overlap that closed it.
                 self.overlap_closed.remove(i);
@@ -796,9 +759,9 @@ impl Validator {
         };
         if depth + 1 < self.stack.len() {
             // RIB-FACTS §4.1 / the seed: blocks never overlap.
-            let inner = &self.stack[depth + 1..];
+            let inner = self.stack.above(depth);
             let innermost = inner.last().expect("inner block");
-            let outer = &self.stack[depth];
+            let outer = self.stack.get(depth);
             let names: Vec<String> = inner
                 .iter()
                 .rev()
@@ -849,7 +812,7 @@ impl Validator {
         out: &mut Vec<Diagnostic>,
     ) {
         let name = spec.name;
-        let Some(depth) = self.stack.iter().rposition(|o| o.kind == kind) else {
+        let Some(depth) = self.stack.innermost(kind) else {
             out.push(
                 Diagnostic::new(
                     &ELSE_WITHOUT_IF,
@@ -864,7 +827,7 @@ impl Validator {
         };
         if depth + 1 < self.stack.len() {
             let innermost = self.stack.last().expect("inner block");
-            let outer = &self.stack[depth];
+            let outer = self.stack.get(depth);
             out.push(
                 Diagnostic::new(
                     &OVERLAPPING_BLOCKS,
@@ -884,7 +847,7 @@ impl Validator {
                     position(&innermost.span)
                 )),
             );
-            let closed: Vec<BlockKind> = self.stack[depth + 1..].iter().map(|o| o.kind).collect();
+            let closed: Vec<BlockKind> = self.stack.above(depth).iter().map(|o| o.kind).collect();
             while self.stack.len() > depth + 1 {
                 self.pop(span);
             }
@@ -923,21 +886,6 @@ fn saves_attributes(kind: BlockKind) -> bool {
             | BlockKind::Object
             | BlockKind::Archive
     )
-}
-
-/// The mode bit a block puts the stream in; None for the blocks that do not change it (RIB-FACTS §4.1:
-/// Resource scoping is its own mechanism, If blocks are a filter, archives are recorded).
-fn mode_of(kind: BlockKind) -> Option<Modes> {
-    Some(match kind {
-        BlockKind::Frame => Modes::F,
-        BlockKind::World => Modes::W,
-        BlockKind::Attribute => Modes::A,
-        BlockKind::Transform => Modes::T,
-        BlockKind::Solid => Modes::S,
-        BlockKind::Object => Modes::OB,
-        BlockKind::Motion => Modes::M,
-        BlockKind::Archive | BlockKind::Resource | BlockKind::If => return None,
-    })
 }
 
 fn describe_mode(mode: Modes) -> &'static str {
