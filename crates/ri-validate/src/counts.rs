@@ -111,8 +111,8 @@ impl Ctx<'_, '_> {
         let i = params.iter().position(|p| p.name() == name.as_bytes())?;
         let p = &params.0[i];
         let d = self.state.decls.get(i).copied().flatten()?;
-        let per = (d.ty.elements(self.state.dict.ncomps) * d.size()).max(1) as usize;
-        Some(p.value.len() / per)
+        let per = d.values_per_item(self.state.dict.ncomps).max(1);
+        Some((p.value.len() as u64 / per) as usize)
     }
 
     /// The number of points a primitive's `P` (or else `Pw`) gives, after checking that it has one (RIB-FACTS
@@ -153,13 +153,15 @@ impl Ctx<'_, '_> {
             let Some(count) = counts.get(d.class) else {
                 continue;
             };
-            let per = (d.ty.elements(ncomps) * d.size()).max(1) as usize;
-            let n = p.value.len();
+            let per = d.values_per_item(ncomps).max(1);
+            let n = p.value.len() as u64;
             // A count that is not a whole number of elements is E0023's.
             if !n.is_multiple_of(per) {
                 continue;
             }
-            let expected = count * per;
+            // In 128 bits: a huge count times a huge array size does not wrap.
+            let expected = u128::from(count as u64) * u128::from(per);
+            let n = u128::from(n);
             if n != expected {
                 let more = if n > expected { "more" } else { "fewer" };
                 self.out.push(

@@ -351,9 +351,9 @@ fn check_value(
         );
         return;
     }
-    let per = d.ty.elements(ncomps) * d.size();
+    let per = d.values_per_item(ncomps);
     let n = p.value.len();
-    if per > 1 && !n.is_multiple_of(per as usize) {
+    if per > 1 && !(n as u64).is_multiple_of(per) {
         out.push(
             Diagnostic::new(
                 &VALUE_COUNT,

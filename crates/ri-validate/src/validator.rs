@@ -333,12 +333,12 @@ impl Validator {
 
     fn unknown(&mut self, r: &Spanned<Request>, out: &mut Vec<Diagnostic>) {
         let name = r.value.name();
-        let text = String::from_utf8_lossy(name);
+        let text = rib_ast::quote(name, "`");
         let mut d = Diagnostic::new(
             &UNKNOWN_REQUEST,
             r.span,
             format!(
-                "unknown request `{text}`: it is not in the request table (RISpec `unregistered`)"
+                "unknown request {text}: it is not in the request table (RISpec `unregistered`)"
             ),
         );
         if let Some(s) = rib_ast::table::suggest(name) {

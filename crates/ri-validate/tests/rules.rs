@@ -724,3 +724,40 @@ fn archives_found_are_checked_in_place() {
     let got: Vec<(&str, u32)> = out.iter().map(|d| (d.code.code, d.span.file)).collect();
     assert_eq!(got, [("E0011", 0), ("E0004", 0), ("E0004", 2)], "{out:#?}");
 }
+
+#[test]
+fn a_huge_array_size_does_not_wrap() {
+    // 3 × 2,000,000,000 = 6,000,000,000 values per vertex; in 32 bits it wrapped to 1705032704.
+    let d = lint_bytes(
+        b"Declare \"x\" \"vertex point[2000000000]\"\nWorldBegin\nPoints \"P\" [0 0 0] \"x\" [1 2]\nWorldEnd\n",
+        Options::default(),
+    );
+    let msgs: Vec<(&str, &str)> = d.iter().map(|d| (d.code.code, &*d.message)).collect();
+    assert_eq!(
+        msgs,
+        [(
+            "E0023",
+            "parameter \"x\" of Points is vertex point[2000000000]: its values come in groups of 6000000000, \
+             found 2"
+        )]
+    );
+}
+
+#[test]
+fn a_long_unknown_name_is_quoted_by_a_prefix_and_its_length() {
+    let mut src = "A".repeat(10 << 20);
+    src.push('\n');
+    let d = lint_bytes(src.as_bytes(), Options::default());
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(
+        d[0].message,
+        format!(
+            "unknown request `{}...` (10485760 bytes): it is not in the request table (RISpec `unregistered`)",
+            "A".repeat(32)
+        )
+    );
+    assert_eq!(
+        d[0].help.as_deref(),
+        Some("a string argument without quotes also reads as a request name")
+    );
+}

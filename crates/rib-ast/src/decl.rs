@@ -136,6 +136,12 @@ impl Declaration {
         self.array.unwrap_or(1)
     }
 
+    /// Values per item of its class: elements(type) × array size, in 64 bits (`vertex point[2000000000]` is
+    /// 6 × 10^9, past u32).
+    pub fn values_per_item(&self, ncomps: u32) -> u64 {
+        u64::from(self.ty.elements(ncomps)) * u64::from(self.size())
+    }
+
     /// Parses the declaration string of `Declare "name" "declaration"`; a name word is not allowed.
     pub fn parse_declare(s: &[u8]) -> Result<Declaration, DeclError> {
         let (d, name) = parse(s)?;
@@ -308,6 +314,14 @@ fn is_bracket(w: &[u8]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn values_per_item_does_not_wrap() {
+        let d = Declaration::parse_declare(b"vertex point[2000000000]").expect("declaration");
+        assert_eq!(d.values_per_item(3), 6_000_000_000);
+        let d = Declaration::parse_declare(b"uniform matrix[4294967295]").expect("declaration");
+        assert_eq!(d.values_per_item(3), 16 * u64::from(u32::MAX));
+    }
 
     fn d(s: &str) -> Result<Declaration, DeclError> {
         Declaration::parse_declare(s.as_bytes())

@@ -62,13 +62,22 @@ pub fn suggest(name: &[u8]) -> Option<&'static str> {
     let lower = name.to_ascii_lowercase();
     let mut best: Option<(usize, &'static str)> = None;
     for spec in REQUESTS.iter().filter(|s| s.has_binding()) {
+        // The distance is at least the difference in length: a name too long (or short) to be accepted is
+        // not compared, so a 10 MB name costs nothing (before, 50 s of edit distance).
+        if lower.len().abs_diff(spec.name.len()) > accepted(spec.name) {
+            continue;
+        }
         let d = edit_distance(&lower, spec.name.to_ascii_lowercase().as_bytes());
         if best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, spec.name));
         }
     }
-    best.filter(|&(d, n)| d <= (n.len() / 3).max(1))
-        .map(|(_, n)| n)
+    best.filter(|&(d, n)| d <= accepted(n)).map(|(_, n)| n)
+}
+
+/// The largest edit distance at which a name is suggested.
+fn accepted(name: &str) -> usize {
+    (name.len() / 3).max(1)
 }
 
 fn edit_distance(a: &[u8], b: &[u8]) -> usize {
@@ -117,5 +126,22 @@ mod tests {
         assert_eq!(suggest(b"Sphre"), Some("Sphere"));
         assert_eq!(suggest(b"worldbegin"), Some("WorldBegin"));
         assert_eq!(suggest(b"Qwertyuiop"), None);
+        assert_eq!(suggest(b"WorldBeginn"), Some("WorldBegin"));
+        assert_eq!(suggest(b"Sph"), None);
+    }
+
+    #[test]
+    fn a_name_far_longer_than_any_request_is_not_compared() {
+        // 10 MB: quadratic edit distance against every request took 50 s; now no request is compared.
+        let long = vec![b'A'; 10 << 20];
+        assert_eq!(suggest(&long), None);
+        let longest = REQUESTS
+            .iter()
+            .map(|s| s.name.len())
+            .max()
+            .expect("requests");
+        assert!(REQUESTS
+            .iter()
+            .all(|s| long.len().abs_diff(s.name.len()) > accepted(s.name) && longest < 64));
     }
 }

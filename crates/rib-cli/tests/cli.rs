@@ -75,6 +75,36 @@ fn stats_json_counts_what_it_read() {
 }
 
 #[test]
+fn stats_shows_a_long_unknown_name_by_a_prefix_and_its_length() {
+    // 65,526 bytes: padding the column to it panicked ("Formatting argument out of range"), exit 101.
+    let mut input = "A".repeat(65_526).into_bytes();
+    input.extend_from_slice(b"\nWorldBegin\nWorldEnd\n");
+    let out = rib(&["stats", "-"], &input);
+    assert_eq!(text(&out.stderr), "");
+    assert_eq!(out.status.code(), Some(0));
+    let a = "A".repeat(32);
+    assert_eq!(
+        text(&out.stdout),
+        format!(
+            "<stdin>\n  bytes              65547\n  requests               3\n  frames                 0\n  \
+             primitives             0\n  values                 0\n  errors                 0\n  \
+             warnings               0\n    {a}... (65526 bytes) (unknown)  {one}\n    \
+             {wb:<59}  {one}\n    {we:<59}  {one}\n",
+            one = "         1",
+            wb = "WorldBegin",
+            we = "WorldEnd",
+        )
+    );
+    // The JSON keeps the name whole: it is data.
+    let out = rib(&["stats", "--json", "-"], &input);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v[0]["by_request"][format!("{} (unknown)", "A".repeat(65_526))],
+        1
+    );
+}
+
+#[test]
 fn stats_of_several_files_keeps_going_after_a_missing_one() {
     let dir = std::env::temp_dir().join(format!("rib-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -250,3 +250,31 @@ fn a_read_error_keeps_the_readers_kind() {
     );
     assert_eq!(errors[0].message, "read error: bad sector");
 }
+
+/// A token of megabytes (untrusted input) is quoted by a prefix and its length, not whole.
+#[test]
+fn long_tokens_are_quoted_by_a_prefix_and_their_length() {
+    let digits = "9".repeat(1 << 20);
+    let messages = |src: String| -> Vec<String> {
+        parse_bytes(src.as_bytes())
+            .into_iter()
+            .filter_map(|i| i.err())
+            .map(|e| e.message)
+            .collect()
+    };
+    let nines = "9".repeat(32);
+    assert_eq!(
+        messages(format!("Sides {digits}\n")),
+        [format!(
+            "integer `{nines}...` (1048576 bytes) does not fit in 32 bits in Sides"
+        )]
+    );
+    let long = "p".repeat(100);
+    let p32 = "p".repeat(32);
+    assert_eq!(
+        messages(format!("Sphere 1 -1 1 360 \"{long}\"\n")),
+        [format!(
+            "parameter \"{p32}...\" (100 bytes) of Sphere has no value before end of input"
+        )]
+    );
+}

@@ -3,6 +3,7 @@ use crate::json::push_str;
 use crate::pipeline::{self, Out, Sink};
 use crate::sinks::{Inline, InlineArgs};
 use crate::ExitStatus;
+use rib_ast::quote::{quote, QUOTE_WHOLE};
 use rib_ast::{ArgRef, Item, Request, RequestId, REQUESTS};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -212,7 +213,18 @@ fn to_table(all: &[(String, Stats)]) -> String {
         ] {
             let _ = writeln!(out, "  {label:<11} {n:>12}");
         }
-        let rows = st.by_request();
+        // A long unknown name (untrusted input) is shown by a prefix and its length, so the column is at most
+        // about 80 wide (a width past u16::MAX made `format!` panic).
+        let rows: Vec<(String, u64)> = st
+            .by_request()
+            .into_iter()
+            .map(|(name, n)| match name.strip_suffix(" (unknown)") {
+                Some(u) if u.len() > QUOTE_WHOLE => {
+                    (format!("{} (unknown)", quote(u.as_bytes(), "")), n)
+                }
+                _ => (name, n),
+            })
+            .collect();
         let w = rows.iter().map(|r| r.0.len()).max().unwrap_or(0);
         for (name, n) in rows {
             let _ = writeln!(out, "    {name:<w$}  {n:>10}");

@@ -11,7 +11,7 @@ impl<R: Read> Parser<R> {
     pub(super) fn describe(&self) -> String {
         match self.cur.kind {
             TokenKind::Request(id) => id.name().to_string(),
-            TokenKind::EncodedName => String::from_utf8_lossy(&self.lex.string).into_owned(),
+            TokenKind::EncodedName => rib_ast::quote(&self.lex.string, ""),
             TokenKind::FloatArray => format!("a float array of {}", self.lex.floats.len()),
             TokenKind::EndOfStream => "the end-of-stream byte 0377".into(),
             TokenKind::Int(_) | TokenKind::Float(_)
@@ -24,7 +24,7 @@ impl<R: Read> Parser<R> {
                 }
             }
             TokenKind::Name | TokenKind::Int(_) | TokenKind::Float(_) => {
-                String::from_utf8_lossy(self.text()).into_owned()
+                rib_ast::quote(self.text(), "")
             }
             TokenKind::Str => {
                 let s = String::from_utf8_lossy(&self.lex.string);
@@ -43,12 +43,13 @@ impl<R: Read> Parser<R> {
     }
 
     pub(super) fn lex_message(&self, e: LexError) -> String {
-        let text = String::from_utf8_lossy(self.text());
+        // A prefix and the length of a long token (a 100 MB literal), not all of it.
+        let text = rib_ast::quote(self.text(), "`");
         match e {
-            LexError::InvalidNumber => format!("invalid number `{text}`"),
-            LexError::IntOverflow => format!("integer `{text}` does not fit in 32 bits"),
+            LexError::InvalidNumber => format!("invalid number {text}"),
+            LexError::IntOverflow => format!("integer {text} does not fit in 32 bits"),
             LexError::RealOverflow => {
-                format!("real number `{text}` is too large for a 32-bit float")
+                format!("real number {text} is too large for a 32-bit float")
             }
             LexError::UnterminatedString => "unterminated string".into(),
             LexError::UnexpectedByte(b) => format!("unexpected byte 0x{b:02x}"),

@@ -53,10 +53,10 @@ impl<R: Read> Parser<R> {
                             // `LightSource "ambientlight" "intensity" 0.5`: the handle is missing (§8 item 9);
                             // taking the parameter name as the handle would mis-assign everything after it.
                             let what = format!(
-                                "{} read \"{}\" as its handle, then found {} where a parameter name belongs: is \
+                                "{} read {} as its handle, then found {} where a parameter name belongs: is \
                                  the handle missing?",
                                 spec.name,
-                                h.to_string_lossy(),
+                                rib_ast::quote(h.as_bytes(), "\""),
                                 self.describe()
                             );
                             let kind = ErrorKind::ArgumentCount {
@@ -122,8 +122,8 @@ impl<R: Read> Parser<R> {
             _ => {
                 let owner = spec.map_or(String::new(), |s| format!(" of {}", s.name));
                 let what = format!(
-                    "parameter \"{}\"{owner} has no value before {}",
-                    token.to_string_lossy(),
+                    "parameter {}{owner} has no value before {}",
+                    rib_ast::quote(token.as_bytes(), "\""),
                     self.describe()
                 );
                 return Err(self.fail(spec, what, ErrorKind::ParameterWithoutValue));
@@ -163,9 +163,9 @@ impl<R: Read> Parser<R> {
         }
         let owner = spec.map_or(String::new(), |s| format!(" of {}", s.name));
         let message = format!(
-            "parameter \"{}\"{owner} has {n} numbers without brackets: RISpec allows one value without brackets \
+            "parameter {}{owner} has {n} numbers without brackets: RISpec allows one value without brackets \
              (§1.7 rule 6); read as an array, as RiCPP does",
-            token.to_string_lossy()
+            rib_ast::quote(token.as_bytes(), "\"")
         );
         self.warnings.push(Failure {
             span: self.span_from(first),
