@@ -253,7 +253,8 @@ codes! {
         title: "Positional arrays of a primitive do not agree",
         explanation: "The positional arrays that describe a primitive's topology must fit together (RIB-FACTS \
             §5.2): PointsPolygons needs sum(nvertices) vertex indices; PointsGeneralPolygons sum(nloops) loop \
-            counts and sum(nvertices) indices; SubdivisionMesh sum(nvertices) indices and two nargs per tag; \
+            counts and sum(nvertices) indices; SubdivisionMesh sum(nvertices) indices, no face of zero \
+            (or a negative count of) vertices, and two nargs per tag; \
             NuPatch nu + uorder u knots and nv + vorder v knots; PatchMesh and Curves vertex counts must fit \
             the basis (bilinear/linear at least 2 nonperiodic; bicubic/cubic 4 + k × step nonperiodic, k × \
             step periodic, with the current Basis steps, §5.3).",

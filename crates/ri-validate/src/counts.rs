@@ -91,6 +91,21 @@ impl Ctx<'_, '_> {
         }
     }
 
+    /// RISpec 3.2 §5.5 Subdivision Surfaces: `nvertices` gives each face's vertex count, and a face of no
+    /// vertices is no face: a renderer may drop the whole mesh (mini-render does), so it is an error here.
+    fn empty_faces(&mut self, nvertices: &[i32]) {
+        if let Some(i) = nvertices.iter().position(|&n| n <= 0) {
+            let n = nvertices[i];
+            self.topology(
+                format!(
+                    "{}: face {i} has {n} vertices: the renderer may drop the whole mesh",
+                    self.request
+                ),
+                "remove the face and its count from nvertices, or give its vertices",
+            );
+        }
+    }
+
     /// A mesh of faces given by vertex counts and vertex indices (RIB-FACTS §5.2: PointsPolygons,
     /// PointsGeneralPolygons, SubdivisionMesh): Σnvertices indices; uniform per face, varying and vertex per
     /// point (max index + 1), facevarying per index. Returns the point count with the counts.
@@ -424,6 +439,7 @@ pub fn check(
         // §5.2 SubdivisionMesh; tags per RIB-FACTS §5.2 "SubdivisionMesh tags" (two nargs per tag).
         Request::SubdivisionMesh(r) => {
             c.position(&r.params, &["P", "Pw"]);
+            c.empty_faces(&r.nvertices);
             let (m, counts) = c.indexed(r.nvertices.len(), &r.nvertices, &r.vertices);
             if let Some(tag_names) = &r.tags {
                 let t = tags::Tags {
@@ -442,6 +458,7 @@ pub fn check(
         }
         Request::HierarchicalSubdivisionMesh(r) => {
             c.position(&r.params, &["P", "Pw"]);
+            c.empty_faces(&r.nvertices);
             let (m, counts) = c.indexed(r.nvertices.len(), &r.nvertices, &r.vertices);
             let t = tags::Tags {
                 request: name,

@@ -761,3 +761,24 @@ fn a_long_unknown_name_is_quoted_by_a_prefix_and_its_length() {
         Some("a string argument without quotes also reads as a request name")
     );
 }
+
+#[test]
+fn a_subdivision_face_of_no_vertices_is_an_error() {
+    // The renderer drops the whole mesh; it linted clean before.
+    let d = lint_bytes(
+        b"WorldBegin\nSubdivisionMesh \"catmull-clark\" [4 0] [0 1 2 3] [] [] [] [] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
+        Options::default(),
+    );
+    let msgs: Vec<(&str, &str)> = d.iter().map(|d| (d.code.code, &*d.message)).collect();
+    assert_eq!(
+        msgs,
+        [(
+            "E0025",
+            "SubdivisionMesh: face 1 has 0 vertices: the renderer may drop the whole mesh"
+        )]
+    );
+    check(
+        "WorldBegin\nSubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] [] [] [] [] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
+        &[],
+    );
+}
