@@ -102,12 +102,9 @@ impl Stack {
         self.reads.set(self.reads.get() + _n as u64);
     }
 
+    #[allow(clippy::len_without_is_empty)]
     pub fn len(&self) -> usize {
         self.open.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.open.is_empty()
     }
 
     pub fn push(&mut self, mut o: Open) {
