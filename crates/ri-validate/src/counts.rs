@@ -91,6 +91,21 @@ impl Ctx<'_, '_> {
         }
     }
 
+    /// RISpec 3.2 §5.5 Subdivision Surfaces: `nvertices` gives each face's vertex count, and a face of no
+    /// vertices is no face: a renderer may drop the whole mesh (mini-render does), so it is an error here.
+    fn empty_faces(&mut self, nvertices: &[i32]) {
+        if let Some(i) = nvertices.iter().position(|&n| n <= 0) {
+            let n = nvertices[i];
+            self.topology(
+                format!(
+                    "{}: face {i} has {n} vertices: the renderer may drop the whole mesh",
+                    self.request
+                ),
+                "remove the face and its count from nvertices, or give its vertices",
+            );
+        }
+    }
+
     /// A mesh of faces given by vertex counts and vertex indices (RIB-FACTS §5.2: PointsPolygons,
     /// PointsGeneralPolygons, SubdivisionMesh): Σnvertices indices; uniform per face, varying and vertex per
     /// point (max index + 1), facevarying per index. Returns the point count with the counts.
@@ -111,8 +126,8 @@ impl Ctx<'_, '_> {
         let i = params.iter().position(|p| p.name() == name.as_bytes())?;
         let p = &params.0[i];
         let d = self.state.decls.get(i).copied().flatten()?;
-        let per = (d.ty.elements(self.state.dict.ncomps) * d.size()).max(1) as usize;
-        Some(p.value.len() / per)
+        let per = d.values_per_item(self.state.dict.ncomps).max(1);
+        Some((p.value.len() as u64 / per) as usize)
     }
 
     /// The number of points a primitive's `P` (or else `Pw`) gives, after checking that it has one (RIB-FACTS
@@ -153,13 +168,15 @@ impl Ctx<'_, '_> {
             let Some(count) = counts.get(d.class) else {
                 continue;
             };
-            let per = (d.ty.elements(ncomps) * d.size()).max(1) as usize;
-            let n = p.value.len();
+            let per = d.values_per_item(ncomps).max(1);
+            let n = p.value.len() as u64;
             // A count that is not a whole number of elements is E0023's.
             if !n.is_multiple_of(per) {
                 continue;
             }
-            let expected = count * per;
+            // In 128 bits: a huge count times a huge array size does not wrap.
+            let expected = u128::from(count as u64) * u128::from(per);
+            let n = u128::from(n);
             if n != expected {
                 let more = if n > expected { "more" } else { "fewer" };
                 self.out.push(
@@ -422,6 +439,7 @@ pub fn check(
         // §5.2 SubdivisionMesh; tags per RIB-FACTS §5.2 "SubdivisionMesh tags" (two nargs per tag).
         Request::SubdivisionMesh(r) => {
             c.position(&r.params, &["P", "Pw"]);
+            c.empty_faces(&r.nvertices);
             let (m, counts) = c.indexed(r.nvertices.len(), &r.nvertices, &r.vertices);
             if let Some(tag_names) = &r.tags {
                 let t = tags::Tags {
@@ -440,6 +458,7 @@ pub fn check(
         }
         Request::HierarchicalSubdivisionMesh(r) => {
             c.position(&r.params, &["P", "Pw"]);
+            c.empty_faces(&r.nvertices);
             let (m, counts) = c.indexed(r.nvertices.len(), &r.nvertices, &r.vertices);
             let t = tags::Tags {
                 request: name,
