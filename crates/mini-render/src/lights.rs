@@ -1,5 +1,6 @@
-//! Light sources, native after RISpec Appendix A (RENDER-NOTES §2.5, RIB-FACTS §6.2): ambientlight,
-//! distantlight, pointlight, spotlight. Positions are in camera space, fixed at the LightSource call.
+//! Light sources, native after RISpec 3.2 Appendix A "Standard RenderMan Interface Shaders": ambientlight,
+//! distantlight, pointlight, spotlight; and `Area`, a one-sided point light that stands for a RenderMan 21+
+//! area light (PxrRectLight, PxrDiskLight). Positions are in camera space, fixed at the LightSource call.
 //! A LightSource in a motion block keeps its numeric parameters a key (`LightParams`), interpolated
 //! linearly and built into a `Light` at each time it is shaded (graphics-state.txt "Motion").
 
@@ -21,6 +22,9 @@ pub enum LightKind {
         cos_inner: f64,
         beam: f64,
     },
+    /// One point of an emitter facing `normal` (unit): Cl·max(0, cosθ)/(L·L), θ between `normal` and the
+    /// direction to the surface point, nothing behind it (a Lambertian emitter's radiant intensity).
+    Area { from: V3, normal: V3 },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -30,8 +34,8 @@ pub struct Light {
     pub color: Rgb,
 }
 
-/// Smallest L·L of a point or spot light: a surface point on the light gets this finite value
-/// (RENDER-NOTES §4.28; our choice).
+/// Smallest L·L of a point or spot light: a surface point on the light gets this finite value (our choice:
+/// RISpec 3.2 leaves a surface at the light's position undefined).
 pub const MIN_DIST2: f64 = 1e-12;
 
 /// Which built-in light a LightSource renders as.
@@ -169,6 +173,16 @@ impl Light {
                 let atten =
                     cosang.max(0.0).powf(beam) / d2 * smoothstep(cos_outer, cos_inner, cosang);
                 Some((-lv, [c[0] * atten, c[1] * atten, c[2] * atten]))
+            }
+            LightKind::Area { from, normal } => {
+                let lv = p - from;
+                let d2 = lv.dot(lv).max(MIN_DIST2);
+                let cos = lv.dot(normal) / d2.sqrt();
+                if cos <= 0.0 {
+                    return None;
+                }
+                let k = cos / d2;
+                Some((-lv, [c[0] * k, c[1] * k, c[2] * k]))
             }
         }
     }

@@ -1,5 +1,6 @@
-//! Surface shaders, native after RISpec Appendix A (RENDER-NOTES §2.5, RIB-FACTS §6.2): constant, matte,
-//! metal, shinymetal (no environment map), plastic, paintedplastic (no texture), and the fallback.
+//! Surface shaders, native after RISpec 3.2 Appendix A "Standard RenderMan Interface Shaders": constant,
+//! matte, metal, shinymetal (no environment map), plastic, paintedplastic (no texture), and the fallback; and
+//! `Bxdf`, the nearest of them to RenderMan 21+ (RIS) Bxdfs (`crate::state`'s ris.rs maps them).
 //!
 //! Choices where the spec leaves one:
 //! * specular() uses the exponent 8/roughness on N·H (H = normalize(L + V)), the PRMan-like highlight that
@@ -33,9 +34,17 @@ pub enum Surface {
         roughness: f64,
         specularcolor: Rgb,
     },
+    /// A RenderMan 21+ Bxdf approximated as plastic that carries its own colours (RIS materials do not read
+    /// Cs): Ci = Os·(emit + diffuse·(ambient() + diffuse(Nf)) + specular·specular(Nf, V, roughness)).
+    Bxdf {
+        diffuse: Rgb,
+        specular: Rgb,
+        roughness: f64,
+        emit: Rgb,
+    },
 }
 
-/// Atmosphere shaders of RISpec Appendix A (RENDER-NOTES §2.5): fog and depthcue, applied to Ci and Oi
+/// Atmosphere shaders of RISpec 3.2 Appendix A: fog and depthcue, applied to Ci and Oi
 /// after the surface shader.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Volume {
@@ -225,13 +234,38 @@ impl Surface {
                 roughness: mix(*r0, *r1, w),
                 specularcolor: mix3(*c0, *c1, w),
             },
+            (
+                Surface::Bxdf {
+                    diffuse: d0,
+                    specular: s0,
+                    roughness: r0,
+                    emit: e0,
+                },
+                Surface::Bxdf {
+                    diffuse: d1,
+                    specular: s1,
+                    roughness: r1,
+                    emit: e1,
+                },
+            ) => Surface::Bxdf {
+                diffuse: mix3(*d0, *d1, w),
+                specular: mix3(*s0, *s1, w),
+                roughness: mix(*r0, *r1, w),
+                emit: mix3(*e0, *e1, w),
+            },
             _ => a.clone(),
         }
     }
 
     /// Whether the shader reads lights (so the light loop can be skipped).
     pub fn uses_lights(&self) -> bool {
-        !matches!(self, Surface::Default | Surface::Constant)
+        match self {
+            Surface::Default | Surface::Constant => false,
+            Surface::Bxdf {
+                diffuse, specular, ..
+            } => *diffuse != [0.0; 3] || *specular != [0.0; 3],
+            _ => true,
+        }
     }
 }
 
@@ -304,6 +338,22 @@ pub fn shade(s: &Surface, pt: &Point, lights: &[&Light]) -> (Rgb, Rgb) {
             add(&mut d, dif, *kd);
             let mut c = mul(pt.cs, d);
             add(&mut c, mul(*specularcolor, spec), *ks);
+            c
+        }
+        Surface::Bxdf {
+            diffuse,
+            specular,
+            roughness,
+            emit,
+        } => {
+            let mut c = *emit;
+            if s.uses_lights() {
+                let (amb, dif, spec) = illuminance(pt.p, nf, v, lights, Some(*roughness));
+                let mut d = amb;
+                add(&mut d, dif, 1.0);
+                add(&mut c, mul(*diffuse, d), 1.0);
+                add(&mut c, mul(*specular, spec), 1.0);
+            }
             c
         }
     };

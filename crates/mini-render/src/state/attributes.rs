@@ -47,7 +47,7 @@ impl State {
             Request::Sides(x) => self.attrs_mut().sides = if x.nsides == 1 { 1 } else { 2 },
             Request::Orientation(x) => {
                 let o = x.orientation.as_bytes();
-                // "outside" and "lh" are the default; "inside" and "rh" the reverse (RENDER-NOTES §4.19).
+                // "outside" and "lh" are the default; "inside" and "rh" the reverse (RISpec 3.2 §4.2 Orientation).
                 let outside = match o {
                     b"outside" => true,
                     b"inside" => false,
@@ -201,6 +201,9 @@ impl State {
             self.ctm = m;
             self.ctm_keys = k;
         }
+        // A block's RIS Pattern nodes end with it.
+        let depth = self.stack.len();
+        self.patterns.retain(|n| n.0 <= depth);
     }
 
     /// graphics-state.txt "Transformations": a concatenation applies before the CTM, at every key of a

@@ -28,6 +28,7 @@ mod motion;
 mod options;
 mod procedural;
 mod rib_geometry;
+mod ris;
 mod shading;
 #[cfg(test)]
 mod tests;
@@ -38,7 +39,7 @@ type Keys = Arc<[(f64, M4)]>;
 /// The lights on a primitive at each of its motion times (`State::light_cache`).
 type LightCache = (Arc<[usize]>, Vec<f64>, Option<Arc<[Vec<Light>]>>);
 
-/// A MotionBegin block being read (RENDER-NOTES §1.10): one request a key.
+/// A MotionBegin block being read (RISpec 3.2 MotionBegin: one request a time): one request a key.
 struct MotionBlock {
     times: Vec<f64>,
     /// The key the next request gives.
@@ -104,6 +105,10 @@ pub(crate) struct State {
     /// is left when its block ends. A light made before WorldBegin lights that world (the RenderMan
     /// Companion's examples put LightSource in the frame, before WorldBegin).
     light_bases: Vec<(usize, HashMap<Handle, usize>)>,
+    /// The depth of `stack` inside the current WorldBegin (what the world's blocks restore lies above it).
+    world_depth: usize,
+    /// The RIS Pattern nodes of the open attribute blocks (`ris.rs`).
+    patterns: Vec<ris::Node>,
     objects: HashMap<Handle, Arc<Object>>,
     recording: Option<(Handle, Object, M4)>,
     motion: Option<MotionBlock>,
@@ -148,6 +153,8 @@ impl State {
             light_cache: None,
             light_handles: HashMap::new(),
             light_bases: Vec::new(),
+            world_depth: 0,
+            patterns: Vec::new(),
             objects: HashMap::new(),
             recording: None,
             motion: None,
@@ -218,6 +225,7 @@ impl State {
                 self.coordsys
                     .insert(b"world".to_vec(), (self.ctm, self.ctm_keys.clone()));
                 self.push(true);
+                self.world_depth = self.stack.len();
                 let number = self.frame.unwrap_or(self.worlds);
                 self.active = self
                     .frame_filter
@@ -247,6 +255,7 @@ impl State {
                     || self.attribute(other, span)
                     || self.transform(other, span)
                     || self.shading(other, span)
+                    || self.ris(other, span)
                     || self.geometry(other, span, d)
                     || self.rib_geometry(other, span, d);
                 if !handled {

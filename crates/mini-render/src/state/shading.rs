@@ -158,8 +158,8 @@ impl State {
     }
 
     /// The transformation of a light's `from` and `to` to camera space: the current one. A light in a moving
-    /// coordinate system lights the scene as it is at shutter open, where the scene is shaded (RENDER-NOTES
-    /// §1.10).
+    /// coordinate system lights the scene as it is at shutter open, where the scene is shaded (our choice:
+    /// RISpec 3.2 MotionBegin says what moves, not when a moving light is sampled).
     pub(super) fn light_space(&self) -> M4 {
         match &self.ctm_keys {
             Some(k) => keys_at(k, self.options.shutter.0),
