@@ -2,7 +2,8 @@
 //!
 //! Data flow: items from the input layer (which has already followed archives and expanded procedurals,
 //! asking the renderer for each procedural's detail through [`rib_ast::ExpandProcedural`]) → the renderer's
-//! own [`ri_validate::Validator`] (errors stop rendering) → each request with its declarations resolved
+//! own [`ri_validate::Validator`] (a request with an error is skipped, as PRMan goes on past errors with a
+//! recovery; with `Settings::strict` errors stop rendering) → each request with its declarations resolved
 //! (`scene::vars::Declared`) → the graphics state (`state`: options, attributes, transforms, motion, shaders,
 //! lights) → at WorldEnd the scene contract (`scene::Scene`) → the frame renderer (`render`: split, bin,
 //! buckets in parallel: dice, shade, sample, filter) → a [`Frame`] with its [`film::Image`] →
@@ -24,7 +25,7 @@
 //!   interpolates (`hider`). Depth is the nearest opaque surface's camera z (`film`).
 //! * Projection resets the current transformation to identity (PRMan, Aqsis); ColorSamples colours reach
 //!   RGB through their nRGB matrix (`state`).
-//! * Motion blur (RENDER-NOTES §1.10): moving transformations (the camera's too) and deforming primitives
+//! * Motion blur (RISpec 3.2 MotionBegin, Shutter): moving transformations (the camera's too) and deforming primitives
 //!   are keys resampled to the shutter; a grid is diced with one lattice at every key, shaded once at
 //!   shutter open, and each sample (its own stratified, jittered time) tests the micropolygon with raster
 //!   x, y and camera z linearly between the bracketing projected keys. Color, Opacity, Surface,
@@ -37,9 +38,9 @@
 //!   current at the LightSource; a light in a moving coordinate system stays where it is at shutter open.
 //!   Other requests in a motion block (Projection) take their first key, with one warning (`state`,
 //!   `hider`).
-//! * Depth of field (RENDER-NOTES §1.11): a thin lens of radius 0.5·focallength/fstop; each sample's lens
+//! * Depth of field (RISpec 3.2 DepthOfField): a thin lens of radius 0.5·focallength/fstop; each sample's lens
 //!   position (stratified, its own hash dimensions) shifts a vertex by a·(1/D − 1/z), signed (`camera`).
-//! * Only what the scene calls for (RENDER-NOTES §1.12): a primitive that does not move over the shutter is
+//! * Only what the scene calls for (our choice): a primitive that does not move over the shutter is
 //!   static (no keys, no sample times); no lens samples without a finite fstop (`dice`, `hider`).
 
 // Index loops over parallel per-vertex and per-sample arrays read more plainly than zipped iterators.
@@ -78,6 +79,9 @@ pub struct Settings {
     /// The sampling seed: 0 (the default) for the usual pattern, another value for an independent one
     /// (`rib render --sweep` renders its second reference so, to estimate the reference's own noise).
     pub seed: u64,
+    /// Stop rendering at the first error (`rib render --strict`). Without it a request with an error is
+    /// skipped and the stream goes on (an option inside the world is ignored, an unknown handle too).
+    pub strict: bool,
 }
 
 /// A rendered frame and where it goes.
@@ -93,7 +97,7 @@ pub struct Frame {
 /// What the renderer has to say, in stream order.
 #[derive(Debug)]
 pub enum Event {
-    /// From the validator (errors stop rendering; warnings do not).
+    /// From the validator (a request with an error is skipped; with `Settings::strict` errors stop rendering).
     Diagnostic(Diagnostic),
     /// Something the renderer does not support, once per kind.
     Warning(Warning),
@@ -107,6 +111,8 @@ pub struct Renderer {
     settings: Settings,
     diags: Vec<Diagnostic>,
     errors: bool,
+    /// Whether the item being read had an error (it is skipped).
+    item_error: bool,
     /// The ArchiveBegin blocks open: an inline archive's definition is validated, not drawn (the input layer
     /// hands its requests on again after each ReadArchive of it).
     archive_depth: u32,
@@ -122,18 +128,25 @@ impl Renderer {
             settings,
             diags: Vec::new(),
             errors: false,
+            item_error: false,
             archive_depth: 0,
         }
     }
 
-    /// Whether the validator reported an error (nothing is rendered from then on).
+    /// Whether the validator reported an error (with `Settings::strict`, nothing is rendered from then on).
     pub fn had_errors(&self) -> bool {
         self.errors
+    }
+
+    /// Whether rendering has stopped: an error with `Settings::strict`.
+    fn stopped(&self) -> bool {
+        self.errors && self.settings.strict
     }
 
     /// One item of the stream; what it gives (diagnostics, warnings, a finished frame) is appended to `out`.
     pub fn item(&mut self, item: &Item, out: &mut Vec<Event>) {
         self.validator.item(item, &mut self.diags);
+        self.item_error = false;
         self.flush(out);
         let Ok(r) = item else { return };
         // An inline archive's definition (ArchiveBegin … ArchiveEnd, nested ones counted) is not drawn.
@@ -149,7 +162,20 @@ impl Renderer {
             _ if self.archive_depth > 0 => return,
             _ => {}
         }
-        if self.errors {
+        if self.stopped() {
+            return;
+        }
+        // A request with an error is skipped and rendering goes on (RISpec 3.2 ErrorHandler: the default
+        // handler, "print", prints the error and continues, as PRMan does), but the stream's structure (frames and worlds) is followed even when the validator objects to it.
+        if self.item_error
+            && !matches!(
+                r.value,
+                Request::WorldBegin(_)
+                    | Request::WorldEnd(_)
+                    | Request::FrameBegin(_)
+                    | Request::FrameEnd(_)
+            )
+        {
             return;
         }
         // The validator's knowledge the scene needs, looked up once here.
@@ -212,6 +238,7 @@ impl Renderer {
         for d in self.diags.drain(..) {
             if d.is_error() {
                 self.errors = true;
+                self.item_error = true;
             }
             out.push(Event::Diagnostic(d));
         }
@@ -225,15 +252,15 @@ impl Renderer {
 /// does not know, RunProgram not allowed).
 impl rib_ast::ExpandProcedural for Renderer {
     fn detail(&mut self, p: &Procedural, _span: Span) -> Option<f64> {
-        if self.errors || self.archive_depth > 0 {
+        if self.stopped() || self.item_error || self.archive_depth > 0 {
             return None;
         }
         self.state.procedural_detail(p)
     }
 }
 
-/// Renders a whole stream of items: the frames, or the messages of the validator's errors (tests, small
-/// inputs).
+/// Renders a whole stream of items: the frames, or the messages of the validator's errors when it reported
+/// any (tests, small inputs).
 pub fn render_items(
     items: impl IntoIterator<Item = Item>,
     settings: Settings,

@@ -107,11 +107,11 @@ WorldBegin\nWorldEnd\n";
 }
 
 #[test]
-fn errors_name_file_line_and_column_and_write_nothing() {
+fn errors_name_file_line_and_column_and_with_strict_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.png");
     let o = rib(
-        &["render", "-", "-o", out.to_str().unwrap()],
+        &["render", "--strict", "-", "-o", out.to_str().unwrap()],
         b"WorldBegin\nSphere 1 -1 1\nAttributeEnd\nWorldEnd\n",
     );
     assert_eq!(o.status.code(), Some(1));
@@ -264,10 +264,10 @@ fn several_files_render_one_after_another_and_quiet_prints_errors_only() {
     );
     assert!(a_png.exists() && b_png.exists());
 
-    // -q: nothing but errors; a file with an error still stops that file only.
+    // -q: nothing but errors; with --strict a file with an error stops that file only.
     let (c, c_png) = scene("c", "Illuminate 7 1\n");
     std::fs::remove_file(&a_png).unwrap();
-    let o = rib(&["render", "-q", &c, &a], b"");
+    let o = rib(&["render", "-q", "--strict", &c, &a], b"");
     assert_eq!(o.status.code(), Some(1));
     let e = text(&o.stderr);
     assert!(
@@ -595,4 +595,60 @@ fn an_error_is_shown_over_its_source_line_as_rib_lint_shows_it() {
     let report = shown.split("rib lint:").next().unwrap();
     assert!(report.contains("3 │ AttributeBegin"), "{shown}");
     assert!(e.contains(report), "render:\n{e}\nlint:\n{shown}");
+}
+
+#[test]
+fn a_file_with_errors_that_have_a_recovery_still_renders_and_strict_refuses() {
+    // An option inside the world (ignored), an unknown light handle (ignored), a request with a missing
+    // argument (skipped): each error printed, exit status 1, and the image written as if they were not there.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = "Display \"x.png\" \"file\" \"rgba\"\nFormat 8 6 1\nProjection \"orthographic\"\n\
+Translate 0 0 5\nWorldBegin\nFormat 64 64 1\nIlluminate \"nolight\" 1\nCylinder 1 -1 1\n\
+Surface \"constant\"\nPolygon \"P\" [-9 -9 0 9 -9 0 9 9 0 -9 9 0]\nWorldEnd\n";
+    let o = rib_in(dir.path(), &["render", "-"], scene.as_bytes());
+    assert_eq!(o.status.code(), Some(1));
+    let e = text(&o.stderr);
+    assert!(e.contains("<stdin>:6:1: error[E0005]"), "{e}");
+    assert!(e.contains("<stdin>:7:1: error[E0011]"), "{e}");
+    assert!(
+        e.contains("<stdin>:9:1: error[E0040]: Cylinder expects 4 numbers"),
+        "{e}"
+    );
+    assert!(e.contains("wrote x.png (8x6, "), "{e}");
+    let (info, buf) = decode_png(&dir.path().join("x.png"));
+    // The Format inside the world did not apply; the polygon after the errors is drawn, white.
+    assert_eq!((info.width, info.height), (8, 6));
+    assert!(buf.iter().all(|&b| b == 255), "{buf:?}");
+    std::fs::remove_file(dir.path().join("x.png")).unwrap();
+
+    // --strict: nothing is rendered past the first error.
+    let o = rib_in(dir.path(), &["render", "--strict", "-"], scene.as_bytes());
+    assert_eq!(o.status.code(), Some(1));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("<stdin>: not rendered further: the input has errors (--strict)"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn o_names_the_beauty_display_and_the_others_keep_their_names() {
+    // A depth map first, a shadow map, then the colour display: -o replaces the colour one's name only.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = "Display \"depth.tif\" \"zfile\" \"z\"\nDisplay \"+shadow.tif\" \"shadow\" \"z\"\n\
+Display \"+colour.png\" \"file\" \"rgb\"\nFormat 4 4 1\nWorldBegin\nWorldEnd\n";
+    let o = rib_in(
+        dir.path(),
+        &["render", "-", "-o", "beauty.png"],
+        scene.as_bytes(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let e = text(&o.stderr);
+    for f in ["depth.tif", "shadow.tif", "beauty.png"] {
+        assert!(dir.path().join(f).is_file(), "{f}: {e}");
+        assert!(e.contains(&format!("wrote {f} (4x4, ")), "{f}: {e}");
+    }
+    assert!(!dir.path().join("colour.png").exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
 }

@@ -19,8 +19,9 @@ pub struct Args {
     /// The RIB files to render, one after another; `-` reads standard input.
     #[arg(value_name = "FILE", required = true, num_args = 1..)]
     pub files: Vec<String>,
-    /// Output file for the first Display of each frame (a second and later frame get their number before
-    /// the extension), with one FILE. The format follows the extension: .png, .tif/.tiff, .exr (TIFF
+    /// Output file for the beauty Display of each frame, the first whose mode has colour and that is not a
+    /// shadow or depth map (a second and later frame get their number before the extension), with one FILE;
+    /// the other Displays keep the names the file gives them. The format follows the extension: .png, .tif/.tiff, .exr (TIFF
     /// without one); another extension is a usage error.
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<PathBuf>,
@@ -31,6 +32,11 @@ pub struct Args {
     /// Print errors only: no warnings and no line for each file written.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Refuse to render past an error: nothing more of the file is rendered after its first error. Without
+    /// it, as PRMan does, a request with an error is skipped (an option inside the world is ignored, an
+    /// unknown handle too) and the file is rendered; the errors are printed and the exit status is 1.
+    #[arg(long)]
+    pub strict: bool,
     /// Worker threads (default: one a core).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
@@ -142,8 +148,17 @@ fn sweep(args: &Args, file: &str, out: &mut dyn Write, err: &mut dyn Write) -> E
     ExitStatus::Clean
 }
 
-/// The name a display is written to: `-o` for the first, the frame number before the extension from the
-/// second rendered frame on; a "framebuffer" without a known extension gets ".tif".
+/// The beauty Display, which `-o` names: the first whose mode has colour and that is not a shadow or depth
+/// map (PRMan's "shadow", "zfile" and "deepshad" display types), else the first.
+fn beauty(displays: &[Display]) -> usize {
+    displays
+        .iter()
+        .position(|d| d.channels.rgb && !matches!(d.ty.as_str(), "shadow" | "zfile" | "deepshad"))
+        .unwrap_or(0)
+}
+
+/// The name a display is written to: `-o` for the beauty one, the frame number before the extension from
+/// the second rendered frame on; a "framebuffer" without a known extension gets ".tif".
 fn output_path(
     args: &Args,
     frame: &Frame,
@@ -152,11 +167,12 @@ fn output_path(
     rendered: usize,
 ) -> PathBuf {
     let d = &displays[index];
-    let mut p = match (&args.output, index) {
-        (Some(o), 0) => o.clone(),
+    let first = index == beauty(displays);
+    let mut p = match &args.output {
+        Some(o) if first => o.clone(),
         _ => PathBuf::from(&d.name),
     };
-    if d.ty == "framebuffer" && (args.output.is_none() || index > 0) {
+    if d.ty == "framebuffer" && (args.output.is_none() || !first) {
         let known = p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
             matches!(
                 e.to_ascii_lowercase().as_str(),
@@ -167,7 +183,7 @@ fn output_path(
             p.set_extension("tif");
         }
     }
-    if index == 0 && args.output.is_some() && rendered > 0 {
+    if first && args.output.is_some() && rendered > 0 {
         let n = frame.number.unwrap_or(rendered as i32 + 1);
         let stem = p
             .file_stem()
@@ -214,7 +230,7 @@ fn usage_error(args: &Args) -> Option<String> {
 }
 
 /// Runs `rib render` over each file in turn: exit status 0 when every frame was written, 1 when an input has
-/// errors (nothing more of it is rendered after the first), 2 on a usage error, when an input cannot be
+/// errors (its requests with errors skipped; with --strict nothing more is rendered after the first), 2 on a usage error, when an input cannot be
 /// opened, when no frame of `--frame` is in a file, or when an output cannot be written.
 pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> ExitStatus {
     if let Some(why) = usage_error(args) {
@@ -247,6 +263,7 @@ fn render_file(args: &Args, file: &str, err: &mut dyn Write) -> ExitStatus {
         },
         frames: args.frame.clone(),
         seed: 0,
+        strict: args.strict,
         run: RunSettings {
             threads: args.threads,
             bucket_size: args.bucket_size.max(1),
@@ -300,8 +317,14 @@ fn render_file(args: &Args, file: &str, err: &mut dyn Write) -> ExitStatus {
     }
     let name = main_name;
     if sink.renderer.had_errors() {
-        let _ = writeln!(err, "{name}: not rendered further: the input has errors");
-        return status.max(ExitStatus::Errors);
+        if args.strict {
+            let _ = writeln!(
+                err,
+                "{name}: not rendered further: the input has errors (--strict)"
+            );
+            return status.max(ExitStatus::Errors);
+        }
+        status = status.max(ExitStatus::Errors);
     }
     if sink.rendered == 0 {
         // A frame asked for that is not there is a usage error, as a missing file is.
