@@ -79,15 +79,21 @@ fn surface_keys_of_different_shaders_warn_and_take_the_first() {
     let s = shader_scene(
         "MotionBegin [0 1] Surface \"matte\" \"Kd\" 0.2 Surface \"plastic\" \"Kd\" 0.8 MotionEnd",
     );
-    // The validator's error (E0018, motion-samples-differ): the renderer stops there.
-    let mut r = Renderer::new(Settings::default());
-    let mut events = Vec::new();
-    for item in rib_lexer::Parser::from_bytes(s.as_bytes()) {
-        r.item(&item, &mut events);
+    // The validator's error (E0018, motion-samples-differ): with strict the renderer stops there; without,
+    // the key with the error is skipped and the frame rendered.
+    for strict in [true, false] {
+        let mut r = Renderer::new(Settings {
+            strict,
+            ..Settings::default()
+        });
+        let mut events = Vec::new();
+        for item in rib_lexer::Parser::from_bytes(s.as_bytes()) {
+            r.item(&item, &mut events);
+        }
+        r.finish(&mut events);
+        assert!(r.had_errors());
+        assert_eq!(events.iter().any(|e| matches!(e, Event::Frame(_))), !strict);
     }
-    r.finish(&mut events);
-    assert!(r.had_errors());
-    assert!(!events.iter().any(|e| matches!(e, Event::Frame(_))));
     // The graphics state past it (one warning, and the first key): the unit test of the same name in
     // src/state/tests.rs.
 }
@@ -458,15 +464,25 @@ fn light_keys_of_different_handles_or_shaders_warn_and_take_the_first() {
             "MotionBegin [0 1] {} {b} MotionEnd",
             distant("\"intensity\" 0.3")
         ));
-        // The validator's error (E0018, motion-samples-differ): the renderer stops there.
-        let mut r = Renderer::new(Settings::default());
-        let mut events = Vec::new();
-        for item in rib_lexer::Parser::from_bytes(s.as_bytes()) {
-            r.item(&item, &mut events);
+        // The validator's error (E0018, motion-samples-differ): with strict the renderer stops there;
+        // without, the key with the error is skipped and the frame rendered.
+        for strict in [true, false] {
+            let mut r = Renderer::new(Settings {
+                strict,
+                ..Settings::default()
+            });
+            let mut events = Vec::new();
+            for item in rib_lexer::Parser::from_bytes(s.as_bytes()) {
+                r.item(&item, &mut events);
+            }
+            r.finish(&mut events);
+            assert!(r.had_errors(), "{b}");
+            assert_eq!(
+                events.iter().any(|e| matches!(e, Event::Frame(_))),
+                !strict,
+                "{b}"
+            );
         }
-        r.finish(&mut events);
-        assert!(r.had_errors(), "{b}");
-        assert!(!events.iter().any(|e| matches!(e, Event::Frame(_))));
         // The graphics state past it (one warning, and the first key, still): the unit test of the same name
         // in src/state/tests.rs.
     }
