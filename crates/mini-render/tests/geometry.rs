@@ -7,28 +7,7 @@ use mini_render::{Event, Frame, Renderer, Settings};
 
 /// One frame, and the renderer's warnings.
 fn render(src: &str) -> (Frame, Vec<String>) {
-    let mut r = Renderer::new(Settings::default());
-    let mut events = Vec::new();
-    for item in rib_lexer::Parser::from_bytes(src.as_bytes()) {
-        r.item(&item, &mut events);
-    }
-    r.finish(&mut events);
-    let mut frames = Vec::new();
-    let mut warnings = Vec::new();
-    for e in events {
-        match e {
-            Event::Frame(f) => frames.push(*f),
-            Event::Warning(w) => warnings.push(w.message),
-            Event::Diagnostic(d) => assert!(!d.is_error(), "{}: {}", d.code.code, d.message),
-        }
-    }
-    assert_eq!(frames.len(), 1);
-    let f = frames.pop().unwrap();
-    assert!(
-        f.image.rgba.iter().flatten().all(|v| v.is_finite()),
-        "NaN or Inf"
-    );
-    (f, warnings)
+    common::frame_and_warnings(src)
 }
 
 #[test]

@@ -3,28 +3,12 @@
 
 mod common;
 use common::{corpus, warnings};
-use mini_render::{Event, Frame, Renderer, Settings};
+use mini_render::Frame;
 use std::f64::consts::PI;
 
 /// One frame, and the renderer's warnings.
 fn render(src: &str) -> (Frame, Vec<String>) {
-    let mut r = Renderer::new(Settings::default());
-    let mut events = Vec::new();
-    for item in rib_lexer::Parser::from_bytes(src.as_bytes()) {
-        r.item(&item, &mut events);
-    }
-    r.finish(&mut events);
-    let mut frames = Vec::new();
-    let mut warnings = Vec::new();
-    for e in events {
-        match e {
-            Event::Frame(f) => frames.push(*f),
-            Event::Warning(w) => warnings.push(w.message),
-            Event::Diagnostic(d) => assert!(!d.is_error(), "{}: {}", d.code.code, d.message),
-        }
-    }
-    assert_eq!(frames.len(), 1);
-    (frames.pop().unwrap(), warnings)
+    common::frame_and_warnings(src)
 }
 
 /// An orthographic 32x32 view of a square facing the camera at z = 5 (covering the screen), with `world`

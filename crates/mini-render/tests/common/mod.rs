@@ -108,3 +108,29 @@ pub fn warnings(scene: &str) -> Vec<String> {
 pub fn alpha(f: &Frame, x: u32, y: u32) -> f64 {
     f.image.rgba[(y * f.image.width + x) as usize][3] as f64
 }
+
+/// One frame of `src` with no errors, its colours finite, and the renderer's warnings.
+pub fn frame_and_warnings(src: &str) -> (Frame, Vec<String>) {
+    let mut r = Renderer::new(Settings::default());
+    let mut events = Vec::new();
+    for item in rib_lexer::Parser::from_bytes(src.as_bytes()) {
+        r.item(&item, &mut events);
+    }
+    r.finish(&mut events);
+    let mut frames = Vec::new();
+    let mut warnings = Vec::new();
+    for e in events {
+        match e {
+            Event::Frame(f) => frames.push(*f),
+            Event::Warning(w) => warnings.push(w.message),
+            Event::Diagnostic(d) => assert!(!d.is_error(), "{}: {}", d.code.code, d.message),
+        }
+    }
+    assert_eq!(frames.len(), 1);
+    let f = frames.pop().unwrap();
+    assert!(
+        f.image.rgba.iter().flatten().all(|v| v.is_finite()),
+        "NaN or Inf"
+    );
+    (f, warnings)
+}
