@@ -1,5 +1,5 @@
 //! Moving appearance checked against analytic truth (scenes in corpus/motion-*.rib, varied by replacing a
-//! line): Color, Opacity, Surface, Atmosphere and LightSource in motion blocks (RENDER-NOTES §1.10).
+//! line): Color, Opacity, Surface, Atmosphere and LightSource in motion blocks (RISpec 3.2 RiMotionBegin).
 
 mod common;
 use common::{alpha, corpus, render_finite as render, warnings, with_line as with};
@@ -30,7 +30,7 @@ fn shader_scene(surface: &str) -> String {
 
 #[test]
 fn surface_parameters_in_a_motion_block_interpolate_over_the_shutter() {
-    // graphics-state.txt "Motion": shader variables change linearly between knots. matte lit head-on by a
+    // RISpec 3.2 RiMotionBegin: shader variables change linearly between knots. matte lit head-on by a
     // distant light of intensity 1 gives Ci = Kd, so with Kd going 0.2 → 0.8 over the shutter every covered
     // pixel is the mean of Kd over its samples' times: 0.5 up to the time stratification (256 samples a
     // pixel: within 0.01 a pixel, 0.002 over the 112 pixels inside the square).
@@ -232,7 +232,7 @@ fn distant_keys(a: &str, b: &str) -> String {
 
 #[test]
 fn light_intensity_in_a_motion_block_interpolates_over_the_shutter() {
-    // graphics-state.txt "Motion": shader variables change linearly between knots. matte (Kd 1) lit head-on
+    // RISpec 3.2 RiMotionBegin: shader variables change linearly between knots. matte (Kd 1) lit head-on
     // by a distant light gives Ci = intensity, so with the intensity going 0 → 1 over the shutter every
     // covered pixel is the mean of the intensity over its samples' times: 0.5 up to the time stratification.
     // Ci is linear in the intensity and the intensity in time, and each of a pixel's 256 samples (a box of

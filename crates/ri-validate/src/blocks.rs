@@ -24,7 +24,7 @@ pub struct Open {
     /// For If blocks: an Else was seen.
     pub else_seen: bool,
     pub motion: Option<Box<Motion>>,
-    /// ColorSamples' count when the block opened (FrameEnd restores the options, the seed's FrameBegin).
+    /// ColorSamples' count when the block opened (FrameEnd restores the options, RISpec 3.2 RiFrameBegin).
     pub ncomps: u32,
     /// The Basis steps when the block opened (restored at the End of an attribute-saving block).
     pub steps: Option<(u32, u32)>,
@@ -68,8 +68,8 @@ impl Open {
     }
 }
 
-/// The mode bit a block puts the stream in; None for the blocks that do not change it (RIB-FACTS §4.1:
-/// Resource scoping is its own mechanism, If blocks are a filter, archives are recorded).
+/// The mode bit a block puts the stream in; None for the blocks that do not change it (RISpec 3.2's
+/// block structure; Resource scoping is its own mechanism, If blocks are a filter, archives are recorded).
 pub fn mode_of(kind: BlockKind) -> Option<Modes> {
     Some(match kind {
         BlockKind::Frame => Modes::F,

@@ -57,15 +57,15 @@ codes! {
     }
     UNKNOWN_REQUEST = "E0002" "unknown-request" Error {
         title: "Unknown request",
-        explanation: "The request name is not in the request table (RISpec's `unregistered` error, RIB-FACTS \
-            §1.6). Request names are case-sensitive; an unquoted string also reads as a request name. The help \
+        explanation: "The request name is not in the request table (RISpec's `unregistered` error, RISpec 3.2 \
+            Table C.2). Request names are case-sensitive; an unquoted string also reads as a request name. The help \
             line names the closest known request.",
         wrong: "WorldBegin\nSphre 1 -1 1 360\nWorldEnd\n",
         right: "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n",
     }
     WRONG_BLOCK = "E0003" "wrong-block" Error {
         title: "Request not allowed in this block",
-        explanation: "Each request is legal only in some modes (RIB-FACTS §4.3, the `modes` column of the \
+        explanation: "Each request is legal only in some modes (RISpec 3.2 §4, the `modes` column of the \
             request table): FrameBegin only at the top level, WorldBegin only outside a world, texture making \
             and options only outside a world, and so on. The whole block stack is checked, not only the \
             innermost block.",
@@ -75,7 +75,7 @@ codes! {
     OUTSIDE_WORLD = "E0004" "outside-world" Error {
         title: "Geometry outside a world or object definition",
         explanation: "Geometric primitives, solids and object instances are legal only inside \
-            WorldBegin/WorldEnd or ObjectBegin/ObjectEnd (RIB-FACTS §4.1, §4.2). This holds under any number of \
+            WorldBegin/WorldEnd or ObjectBegin/ObjectEnd (RISpec 3.2 §4). This holds under any number of \
             AttributeBegin/TransformBegin blocks: Aqsis checks only the innermost block and lets a sphere inside \
             a TransformBegin before WorldBegin through.",
         wrong: "Format 640 480 1\nTransformBegin\nSphere 1 -1 1 360\nTransformEnd\nWorldBegin\nWorldEnd\n",
@@ -84,29 +84,29 @@ codes! {
     OPTION_IN_WORLD = "E0005" "option-in-world" Error {
         title: "Option after WorldBegin",
         explanation: "WorldBegin freezes the options (camera, display, image and quality settings) until the \
-            picture is done (RIB-FACTS §4.5; the seed's WorldBegin text). Set them before WorldBegin.",
+            picture is done (RISpec 3.2 §4.1 Options and RiWorldBegin). Set them before WorldBegin.",
         wrong: "WorldBegin\nFormat 640 480 1\nWorldEnd\n",
         right: "Format 640 480 1\nWorldBegin\nWorldEnd\n",
     }
     NOT_IN_OBJECT = "E0006" "not-in-object" Error {
         title: "Request not allowed inside an object definition",
         explanation: "An ObjectBegin/ObjectEnd block holds geometry and attributes to instance later; options, \
-            light sources, frames, worlds and other object definitions may not stand in it (RIB-FACTS §4.3, \
-            \"Forbidden inside ObjectBegin/ObjectEnd\").",
+            light sources, frames, worlds and other object definitions may not stand in it (RISpec 3.2 \
+            RiObjectBegin).",
         wrong: "WorldBegin\nObjectBegin 1\nLightSource \"pointlight\" 2\nObjectEnd\nWorldEnd\n",
         right: "WorldBegin\nLightSource \"pointlight\" 2\nObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nWorldEnd\n",
     }
     UNMATCHED_END = "E0007" "unmatched-end" Error {
         title: "End without its Begin",
         explanation: "An End request (AttributeEnd, WorldEnd, MotionEnd...) closes a block that is not open \
-            (RIB-FACTS §4.1).",
+            (RISpec 3.2 §4).",
         wrong: "WorldBegin\nAttributeEnd\nWorldEnd\n",
         right: "WorldBegin\nAttributeBegin\nAttributeEnd\nWorldEnd\n",
     }
     OVERLAPPING_BLOCKS = "E0008" "overlapping-blocks" Error {
         title: "Blocks overlap",
-        explanation: "Blocks may nest but never overlap (the seed: \"it is never legal for the blocks to \
-            overlap\"): an End must close the innermost open block. `AttributeBegin TransformBegin AttributeEnd` \
+        explanation: "Blocks may nest but never overlap (RISpec: it is never legal for the blocks to \
+            overlap): an End must close the innermost open block. `AttributeBegin TransformBegin AttributeEnd` \
             closes the Attribute block while the Transform block inside it is still open. The validator then \
             treats the inner blocks as closed.",
         wrong: "WorldBegin\nAttributeBegin\nTransformBegin\nAttributeEnd\nTransformEnd\nWorldEnd\n",
@@ -115,22 +115,22 @@ codes! {
     UNCLOSED_BLOCK = "E0009" "unclosed-block" Error {
         title: "Block never closed",
         explanation: "A block is still open at the end of the stream; the diagnostic points at its Begin \
-            (RIB-FACTS §4.1).",
+            (RISpec 3.2 §4).",
         wrong: "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\n",
         right: "WorldBegin\nAttributeBegin\nSphere 1 -1 1 360\nAttributeEnd\nWorldEnd\n",
     }
     ELSE_WITHOUT_IF = "E0010" "else-without-if" Error {
         title: "ElseIf or Else outside an If block",
         explanation: "ElseIf and Else continue an IfBegin/IfEnd block, and come before its Else (PRMan's \
-            conditional RIB, RIB-FACTS §3.4, §4.1).",
+            conditional RIB, PRMan's RIB conditionals).",
         wrong: "WorldBegin\nElse\nWorldEnd\n",
         right: "WorldBegin\nIfBegin \"$pass == 'beauty'\"\nElse\nIfEnd\nWorldEnd\n",
     }
     UNKNOWN_LIGHT = "E0011" "unknown-light" Error {
         title: "Unknown or dead light handle",
         explanation: "Illuminate names a light that no LightSource or AreaLightSource has made, or one whose \
-            World or Frame block has ended (the seed: lights made inside a world or frame block are removed at \
-            its end, invalidating their handles). `1` and `\"1\"` are the same handle, as in Aqsis and PRMan. \
+            World or Frame block has ended (RISpec 3.2 RiWorldEnd and RiFrameEnd: lights made inside the block \
+            are removed at its end, and their handles with them). `1` and `\"1\"` are the same handle, as in Aqsis and PRMan. \
             Not checked after an archive that could not be read (W0004) or a procedural not expanded (W0005), or in a \
             fragment, where the light may come from elsewhere.",
         wrong: "WorldBegin\nIlluminate 1 1\nWorldEnd\n",
@@ -139,8 +139,8 @@ codes! {
     UNKNOWN_OBJECT = "E0012" "unknown-object" Error {
         title: "Unknown or dead object handle",
         explanation: "ObjectInstance names an object that no ObjectBegin has defined, or one defined inside a \
-            World or Frame block that has ended (the seed: retained objects are removed at the end of the block \
-            that made them). Define objects used in several frames before the first FrameBegin.",
+            World or Frame block that has ended (RISpec 3.2 RiObjectBegin: retained objects are removed at the end of \
+            the block that made them). Define objects used in several frames before the first FrameBegin.",
         wrong: "FrameBegin 1\nObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nFrameEnd\nFrameBegin 2\nWorldBegin\n\
             ObjectInstance 1\nWorldEnd\nFrameEnd\n",
         right: "ObjectBegin 1\nSphere 1 -1 1 360\nObjectEnd\nFrameBegin 1\nFrameEnd\nFrameBegin 2\nWorldBegin\n\
@@ -157,28 +157,28 @@ codes! {
     }
     MOTION_MIXED = "E0014" "motion-mixed-requests" Error {
         title: "Different requests in one motion block",
-        explanation: "A motion block holds one request per time sample, all of the same kind (the seed: \"Only \
-            one type of RenderMan Interface command can be executed within this sequence\").",
+        explanation: "A motion block holds one request per time sample, all of the same kind (RISpec, \
+            RiMotionBegin: only one type of RenderMan Interface command may be given within the block).",
         wrong: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nRotate 90 0 0 1\nMotionEnd\nWorldEnd\n",
         right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
     }
     MOTION_COUNT = "E0015" "motion-sample-count" Error {
         title: "Motion block with more or fewer requests than times",
         explanation: "MotionBegin's array gives n times; the block must hold exactly n requests, one per time \
-            (RIB-FACTS §4.4, §8 item 17).",
+            (RISpec 3.2 RiMotionBegin).",
         wrong: "WorldBegin\nMotionBegin [0 0.5 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
         right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
     }
     MOTION_TIMES = "E0016" "motion-times" Error {
         title: "Motion times not strictly increasing",
-        explanation: "The times of MotionBegin must be given in increasing order (the seed's MotionBegin), and \
+        explanation: "The times of MotionBegin must be given in increasing order (RISpec 3.2 RiMotionBegin), and \
             there must be at least one.",
         wrong: "WorldBegin\nMotionBegin [1 0]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
         right: "WorldBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\nWorldEnd\n",
     }
     NESTED_MOTION = "E0017" "nested-motion" Error {
         title: "Motion block inside a motion block",
-        explanation: "Motion blocks do not nest (RIB-FACTS §4.1). Give each moving request its own block, one \
+        explanation: "Motion blocks do not nest (RISpec 3.2 §4). Give each moving request its own block, one \
             after the other.",
         wrong: "WorldBegin\nMotionBegin [0 1]\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\n\
             MotionEnd\nWorldEnd\n",
@@ -186,7 +186,7 @@ codes! {
     }
     MOTION_SAMPLES_DIFFER = "E0018" "motion-samples-differ" Error {
         title: "Motion samples differ in more than numbers",
-        explanation: "Only numeric values are interpolated between the samples of a motion block (the seed), \
+        explanation: "Only numeric values are interpolated between the samples of a motion block (RISpec 3.2 RiMotionBegin), \
             so every sample must have the same strings, the same parameter tokens in the same order, the same \
             number of values in each, and the same integer arguments (counts and vertex indices are topology, \
             not motion).",
@@ -198,20 +198,20 @@ codes! {
     SKEW_ANGLE = "E0019" "skew-angle" Error {
         title: "Skew angle out of range",
         explanation: "Skew's angle must be less than the angle between its two axes, and greater than that \
-            angle minus 180 degrees (the seed's Skew; `skew_check.py`); neither axis may be zero.",
+            angle minus 180 degrees (RISpec 3.2 RiSkew); neither axis may be zero.",
         wrong: "WorldBegin\nSkew 90 0 1 0 1 0 0\nWorldEnd\n",
         right: "WorldBegin\nSkew 45 0 1 0 1 0 0\nWorldEnd\n",
     }
     ROTATE_ZERO_AXIS = "E0020" "rotate-zero-axis" Error {
         title: "Rotation about a zero axis",
-        explanation: "Rotate turns about the axis (dx, dy, dz); a zero vector gives no axis (the seed's \
-            Rotate).",
+        explanation: "Rotate turns about the axis (dx, dy, dz); a zero vector gives no axis (RISpec 3.2 \
+            RiRotate).",
         wrong: "WorldBegin\nRotate 45 0 0 0\nWorldEnd\n",
         right: "WorldBegin\nRotate 45 0 0 1\nWorldEnd\n",
     }
     BAD_DECLARATION = "E0021" "bad-declaration" Error {
         title: "Malformed declaration",
-        explanation: "A declaration is `[class] [type] ['[' n ']']` (RIB-FACTS §5.1, the seed's Declare), in \
+        explanation: "A declaration is `[class] [type] ['[' n ']']` (RISpec 3.2 RiDeclare), in \
             Declare's second argument or before the name in an inline parameter token (`\"varying float[2] \
             st\"`). Classes: constant, uniform, varying, vertex, facevarying, facevertex; types: float, integer, \
             string, color, point, vector, normal, hpoint, matrix (and Aqsis' and Pixie's mpoint, double, \
@@ -223,8 +223,8 @@ codes! {
         title: "Parameter value does not fit its type",
         explanation: "An integer parameter needs integer values (2.5 is an error; Aqsis rejects even 2.0), a \
             string parameter needs strings, and a numeric parameter needs numbers; an integer for a float is \
-            fine (RIB-FACTS §5.1 \"Value-type rules\"). The type comes from an inline declaration, a Declare, \
-            or the predeclared tokens (§6.1).",
+            fine (RISpec 3.2 §5, parameter lists). The type comes from an inline declaration, a Declare, \
+            or the predeclared tokens (RISpec 3.2 Table 5.1).",
         wrong: "WorldBegin\nSurface \"stripes\" \"uniform integer count\" 2.5\nWorldEnd\n",
         right: "WorldBegin\nSurface \"stripes\" \"uniform integer count\" 3\nWorldEnd\n",
     }
@@ -232,32 +232,32 @@ codes! {
         title: "Parameter value count is not a whole number of elements",
         explanation: "A parameter's values come in whole elements of its type: 3 numbers per point, vector, \
             normal or color (ncomps after ColorSamples), 4 per hpoint, 16 per matrix, times the array size of \
-            the declaration (RIB-FACTS §5.1 types table).",
+            the declaration (RISpec 3.2 RiDeclare, its types).",
         wrong: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0]\nWorldEnd\n",
         right: "WorldBegin\nLightSource \"spotlight\" 1 \"from\" [0 0 0]\nWorldEnd\n",
     }
     PRIMITIVE_VALUE_COUNT = "E0024" "primitive-value-count" Error {
         title: "Primitive variable with the wrong number of values",
         explanation: "On a primitive, a parameter needs classcount(primitive, class) × elements(type) × array \
-            size values (RIB-FACTS §5.1 \"Required value count\"): constant 1; uniform one per face, patch or \
+            size values (RISpec 3.2 §5, primitive variables): constant 1; uniform one per face, patch or \
             curve; varying one per corner or parametric vertex; vertex one per control point; facevarying one \
-            per face corner, counted as in §5.2 (PatchMesh and Curves with the current Basis steps, §5.3; color \
+            per face corner, counted as RISpec 3.2 §5 does for each primitive (PatchMesh and Curves with the current Basis steps; color \
             with the current ColorSamples). Fewer values is an error everywhere; more values is an error here \
             too: Aqsis only warns, Pixie rejects the primitive, and extra values mean the data was written for \
             another topology. In a fragment the Basis steps are unknown until a Basis request, and bicubic \
-            PatchMesh and cubic Curves counts are not checked until then (§4.2).",
+            PatchMesh and cubic Curves counts are not checked until then.",
         wrong: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0]\nWorldEnd\n",
         right: "WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0 0 0 1]\nWorldEnd\n",
     }
     TOPOLOGY = "E0025" "topology-mismatch" Error {
         title: "Positional arrays of a primitive do not agree",
-        explanation: "The positional arrays that describe a primitive's topology must fit together (RIB-FACTS \
-            §5.2): PointsPolygons needs sum(nvertices) vertex indices; PointsGeneralPolygons sum(nloops) loop \
+        explanation: "The positional arrays that describe a primitive's topology must fit together (RISpec 3.2 \
+            §5): PointsPolygons needs sum(nvertices) vertex indices; PointsGeneralPolygons sum(nloops) loop \
             counts and sum(nvertices) indices; SubdivisionMesh sum(nvertices) indices, no face of zero \
             (or a negative count of) vertices, and two nargs per tag; \
             NuPatch nu + uorder u knots and nv + vorder v knots; PatchMesh and Curves vertex counts must fit \
             the basis (bilinear/linear at least 2 nonperiodic; bicubic/cubic 4 + k × step nonperiodic, k × \
-            step periodic, with the current Basis steps, §5.3).",
+            step periodic, with the current Basis steps, RISpec 3.2 RiBasis).",
         wrong: "WorldBegin\nPointsPolygons [3 3] [0 1 2 0 2] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
         right: "WorldBegin\nPointsPolygons [3 3] [0 1 2 0 2 3] \"P\" [0 0 0 1 0 0 1 1 0 0 1 0]\nWorldEnd\n",
     }
@@ -265,7 +265,7 @@ codes! {
         title: "Primitive without positions",
         explanation: "Polygon, PointsPolygons, PointsGeneralPolygons, Patch, PatchMesh, NuPatch, Points, \
             Curves and SubdivisionMesh are made of their vertices: they need \"P\" (or \"Pw\"; or \"Pz\" for \
-            the height fields of Patch and PatchMesh; NuPatch takes no Pz) (RIB-FACTS §5.2).",
+            the height fields of Patch and PatchMesh; NuPatch takes no Pz) (RISpec 3.2 §5).",
         wrong: "WorldBegin\nPatch \"bilinear\" \"Cs\" [1 0 0 0 1 0 0 0 1 1 1 1]\nWorldEnd\n",
         right: "WorldBegin\nPatch \"bilinear\" \"Pz\" [0 0 0 1]\nWorldEnd\n",
     }
@@ -273,7 +273,7 @@ codes! {
         title: "Restore of an unknown attributes resource",
         explanation: "`Resource handle \"attributes\" \"string operation\" \"restore\"` restores a state that a \
             `save` with the same handle made, in the current ResourceBegin/ResourceEnd scope or one around it \
-            (the seed's Resources: a resource saved inside a ResourceBegin block ceases to exist at its \
+            (PRMan's RiResource: a resource saved inside a ResourceBegin block ceases to exist at its \
             ResourceEnd; one saved outside any is global, and is kept here to the end of the stream). Resources \
             are not scoped by attribute blocks. Only the type \"attributes\" is checked: other types are \
             renderer-specific. Not checked after an archive that could not be read (W0004) or a procedural not \
@@ -286,17 +286,17 @@ codes! {
     RESOURCE_OPERATION = "E0028" "resource-operation" Error {
         title: "Attributes resource without a valid operation",
         explanation: "A Resource of type \"attributes\" must carry the parameter \"string operation\" with the \
-            value \"save\" or \"restore\" (the seed's Resources: \"the parameter list must contain at least the \
-            parameter `string operation`\"). Other resource types are renderer-specific and not checked.",
+            value \"save\" or \"restore\" (PRMan's RiResource: the parameter list must hold at least the \
+            parameter `string operation`). Other resource types are renderer-specific and not checked.",
         wrong: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"load\"\nWorldEnd\n",
         right: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\nWorldEnd\n",
     }
     RESOURCE_SUBSET = "E0029" "resource-subset" Error {
         title: "Unknown attributes subset",
         explanation: "The \"string subset\" of an attributes Resource names the part of the saved state to \
-            restore: \"all\" or one of the seed's subset table (shading, transform, geometrymodification, \
+            restore: \"all\" or one of RiResource's subsets (shading, transform, geometrymodification, \
             geometrydefinition, hiding), or several of them separated by commas (PRMan: \
-            \"shading,transform\"). The seed's prose example \"shading,geometry\" names no subset of its own \
+            \"shading,transform\"). RiResource's prose example \"shading,geometry\" names no subset of its own \
             table, so \"geometry\" is reported too.",
         wrong: "WorldBegin\nResource \"red\" \"attributes\" \"string operation\" \"save\"\n\
             Resource \"red\" \"attributes\" \"string operation\" \"restore\" \"string subset\" \"shader\"\nWorldEnd\n",
@@ -309,7 +309,7 @@ codes! {
         explanation: "CoordSysTransform names a space that is neither predefined (\"world\", \"camera\", \
             \"screen\", \"raster\", \"NDC\", \"object\", \"shader\", \"current\") nor marked earlier: by \
             CoordinateSystem (global: kept to the end of the stream, FrameEnd included) or by \
-            ScopedCoordinateSystem (the seed: kept on a stack popped by AttributeEnd, not by TransformEnd; \
+            ScopedCoordinateSystem (PRMan's RiScopedCoordinateSystem: kept on a stack popped by AttributeEnd, not by TransformEnd; \
             here also by the other Ends that restore the attributes). Not checked after an archive that could not be \
             read (W0004) or a procedural not expanded (W0005), or in a fragment, where the name may be marked \
             elsewhere.",
@@ -321,7 +321,7 @@ codes! {
     SUBDIVISION_TAG = "E0031" "subdivision-tag" Error {
         title: "Subdivision tag with wrong arguments",
         explanation: "A standard tag of SubdivisionMesh or HierarchicalSubdivisionMesh has arguments that do \
-            not fit it (RIB-FACTS §5.2 \"SubdivisionMesh tags\"): a crease is a chain of at least 2 vertex \
+            not fit it (RISpec 3.2 RiSubdivisionMesh tags): a crease is a chain of at least 2 vertex \
             indices with 1 sharpness; a corner lists vertices with 1 sharpness or 1 per vertex; a hole lists \
             face indices and no floats; interpolateboundary takes nothing (or one integer mode, PRMan; float \
             arguments after it, as MayaMan writes, are W0010). Vertex \
@@ -335,7 +335,7 @@ codes! {
         title: "Bad knot vector or parameter range",
         explanation: "The knot vectors of NuPatch and TrimCurve never decrease, and the parameter range of each \
             direction (umin umax, vmin vmax; TrimCurve's min and max per curve) is not empty and lies inside the \
-            knots it may use: min ≥ knot[order − 1] and max ≤ knot[n] (RIB-FACTS §5.2 \"NuPatch\").",
+            knots it may use: min ≥ knot[order − 1] and max ≤ knot[n] (RISpec 3.2 RiNuPatch).",
         wrong: "WorldBegin\nNuPatch 2 2 [0 1 0 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\nWorldEnd\n",
         right: "WorldBegin\nNuPatch 2 2 [0 0 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\nWorldEnd\n",
     }
@@ -527,8 +527,8 @@ codes! {
     UNDECLARED_PARAMETER = "W0002" "undeclared-parameter" Warning {
         title: "Undeclared parameter",
         explanation: "A parameter token with no inline declaration names neither a predeclared token \
-            (RIB-FACTS §6.1) nor one declared earlier with Declare, so its type is not known here (Aqsis: \
-            \"undeclared token\"). A warning, not an error: renderers predeclare more tokens than §6.1 lists, \
+            (RISpec 3.2 Table 5.1 and the renderers' own) nor one declared earlier with Declare, so its type is not known here (Aqsis: \
+            \"undeclared token\"). A warning, not an error: renderers predeclare more tokens than RISpec lists, \
             and read shader parameters from the compiled shader. Reported once per token. The option and \
             attribute tokens PRMan, 3Delight, Aqsis, Pixie or BMRT predeclare (`Option \"statistics\" \
             \"endofframe\"`, `Attribute \"visibility\" \"camera\"`...) need no Declare; `rib lint --dialect \
@@ -542,7 +542,7 @@ codes! {
         title: "Singular transformation matrix",
         explanation: "The matrix of Transform or ConcatTransform has a zero determinant: it flattens space, \
             so normals and the inverse transformation (shading spaces, RiTransformPoints) cannot be computed \
-            (the seed's Transform).",
+            (RISpec 3.2 RiTransform).",
         wrong: "WorldBegin\nConcatTransform [1 0 0 0 0 1 0 0 0 0 0 0 0 0 0 1]\nWorldEnd\n",
         right: "WorldBegin\nConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1]\nWorldEnd\n",
     }

@@ -874,7 +874,7 @@ impl Validator {
     }
 }
 
-/// RIB-FACTS §4.5: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
+/// RISpec 3.2 RiAttributeBegin and §4: attribute blocks (and World, Frame, Solid, Object, recorded archives) save the
 /// attributes; Transform, Motion, If and Resource blocks do not.
 fn saves_attributes(kind: BlockKind) -> bool {
     matches!(

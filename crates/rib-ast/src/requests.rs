@@ -9,7 +9,7 @@ use crate::value::{Arg, ArgField, ArgRef, BasisValue, Handle, ParamList, RString
 // request. They live beside the table so that the table and its types form one module (`table.rs` finds
 // requests by name over them).
 
-/// The type of a positional argument (RIB-FACTS §3 notation).
+/// The type of a positional argument (as RISpec 3.2 types each request's arguments).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ArgType {
     /// `i`: an integer token.
@@ -68,9 +68,9 @@ pub struct ArgSpec {
 
 /// Per-request flags.
 pub mod flags {
-    /// An option, frozen at WorldBegin (RIB-FACTS §4.5).
+    /// An option, frozen at WorldBegin (RISpec 3.2 §4.1 Options).
     pub const OPTION: u16 = 1;
-    /// May stand in a motion block (the seed's "Moving Commands" table, RIB-FACTS §4.4).
+    /// May stand in a motion block (RISpec 3.2 RiMotionBegin's table of moving commands).
     pub const MOTION: u16 = 1 << 1;
     /// A geometric primitive.
     pub const PRIMITIVE: u16 = 1 << 2;
@@ -89,7 +89,7 @@ pub struct RequestSpec {
     pub args: &'static [ArgSpec],
     /// Whether a parameter list follows the positional arguments.
     pub params: bool,
-    /// The modes the request is legal in (RIB-FACTS §4.3).
+    /// The modes the request is legal in (the valid scopes of Aqsis's libs/riutil/ri.xml, checked against RISpec 3.2).
     pub modes: Modes,
     pub block: BlockRole,
     pub flags: u16,

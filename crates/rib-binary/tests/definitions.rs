@@ -116,7 +116,7 @@ fn definitions_are_bounded() {
 // §2.3 worked example
 // ---------------------------------------------------------------------------------------------------------
 
-/// The bytes of RIB-FACTS §2.3 (from AFF ribdump/bin.rib), octal as printed there.
+/// The bytes of the Affine Toolkit's ribdump/bin.rib (github juvenal/Affine-Toolkit), in octal.
 fn worked_example() -> Vec<u8> {
     let mut b = Vec::new();
     let mut a = |x: &[u8]| b.extend_from_slice(x);

@@ -14,7 +14,7 @@ impl Default for M4 {
     }
 }
 
-/// sin and cos of an angle in degrees, exact (0, ±1) at multiples of 90 (RENDER-NOTES §4.6).
+/// sin and cos of an angle in degrees, exact (0, ±1) at multiples of 90 (so that Rotate 90 gives an exact matrix).
 pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
     let r = deg.rem_euclid(360.0);
     if r == 0.0 {
@@ -76,7 +76,7 @@ impl M4 {
         m
     }
 
-    /// Rotation by `deg` degrees about `axis` (graphics-state.txt "Rotate"); exact at multiples of 90 degrees
+    /// Rotation by `deg` degrees about `axis` (RISpec 3.2 RiRotate); exact at multiples of 90 degrees
     /// about a coordinate axis. None for a zero axis.
     pub fn rotate(deg: f64, axis: V3) -> Option<M4> {
         let l = axis.len();
@@ -113,7 +113,7 @@ impl M4 {
         Some(m)
     }
 
-    /// RiPerspective: a perspective transform with `fov` degrees (graphics-state.txt "Perspective").
+    /// RiPerspective: a perspective transform with `fov` degrees (RISpec 3.2 RiPerspective).
     pub fn perspective(fov: f64) -> M4 {
         let (s, c) = sin_cos_deg(fov / 2.0);
         let cot = c / s;
@@ -125,9 +125,9 @@ impl M4 {
         ])
     }
 
-    /// Skew (graphics-state.txt "Skew"): a shear moving points along d2 in proportion to their d1 component,
+    /// Skew (RISpec 3.2 RiSkew): a shear moving points along d2 in proportion to their d1 component,
     /// so that d1 turns by `deg` toward d2. Shear factor cot(α − θ) − cot(α) where α is the angle between the
-    /// axes (RENDER-NOTES §4.5). None when the axes are parallel or the angle is out of range.
+    /// axes. None when the axes are parallel or the angle is out of range.
     pub fn skew(deg: f64, d1: V3, d2: V3) -> Option<M4> {
         let a = d1.normalize();
         let b = d2.normalize();
@@ -188,7 +188,7 @@ impl M4 {
     }
 
     /// The cofactor matrix of the upper 3x3: it maps a normal as `det · M⁻ᵀ` does and is defined for singular
-    /// matrices too (RENDER-NOTES §4.4). Rows are the images of the axis normals.
+    /// matrices too. Rows are the images of the axis normals.
     pub fn cofactor3(&self) -> [[f64; 3]; 3] {
         let m = &self.0;
         let c = |r0: usize, r1: usize, c0: usize, c1: usize| {

@@ -4,7 +4,7 @@
 //! Each request is handed on first; after the consumer has seen it the stream acts on it (so a consumer asked
 //! about a Procedural has seen every request before it):
 //! - ReadArchive of a file ([`Options::archives`]): the archive's items follow, read by their own parser (so
-//!   binary definitions, RIB-FACTS §2 0314-0316, are scoped to the archive that made them). Search order:
+//!   binary definitions, RISpec 3.2 Appendix C.2 0314-0316, are scoped to the archive that made them). Search order:
 //!   [`crate::archive`].
 //! - ReadArchive of an inline archive's name ([`Options::inline_archives`]): the items recorded between its
 //!   ArchiveBegin "name" and ArchiveEnd are replayed. The definition itself is handed on as it comes (a
@@ -538,7 +538,7 @@ impl Stream {
         Ok(())
     }
 
-    /// A Procedural the consumer may want expanded (RIB-FACTS §3, the Procedural notes).
+    /// A Procedural the consumer may want expanded (RISpec 3.2 RiProcedural).
     fn procedural(&mut self, p: &Procedural, span: Span, expand: &mut dyn ExpandProcedural) {
         let Some(detail) = expand.detail(p, span) else {
             return;

@@ -6,7 +6,7 @@ use crate::shaders::{Surface, Volume};
 use crate::shapes::patch::{self, Basis};
 use std::sync::Arc;
 
-/// Attributes (RIB-FACTS §7.2 defaults).
+/// Attributes (RISpec 3.2 §4.2 Attributes: the defaults).
 #[derive(Clone, Debug)]
 pub(crate) struct Attributes {
     pub color: Rgb,
@@ -26,14 +26,14 @@ pub(crate) struct Attributes {
     pub st: [[f64; 2]; 4],
     /// The Basis matrices (u, v); their steps come with each request (`vars::Declared::basis_steps`).
     pub basis: Arc<[Basis; 2]>,
-    /// TrimCurve: the trim loops applied to later NuPatches (an attribute, RIB-FACTS §3 TrimCurve row).
+    /// TrimCurve: the trim loops applied to later NuPatches (an attribute, RISpec 3.2 RiTrimCurve).
     pub trim: Option<Arc<rib_geom::nurbs::TrimLoops>>,
     /// Color and Opacity given in a motion block: (time, value) keys, linearly between them (seed text);
     /// `color` and `opacity` hold the first.
     pub color_keys: Option<Arc<[(f64, Rgb)]>>,
     pub opacity_keys: Option<Arc<[(f64, Rgb)]>>,
     /// Surface and Atmosphere given in a motion block, every key naming the same shader: (time, shader) keys,
-    /// their parameters linearly between them (graphics-state.txt "Motion": shader variables change linearly
+    /// their parameters linearly between them (RISpec 3.2 RiMotionBegin: shader variables change linearly
     /// between knots); `surface` and `atmosphere` hold the first.
     pub surface_keys: Option<Arc<[(f64, Surface)]>>,
     pub atmosphere_keys: Option<Arc<[(f64, Volume)]>>,

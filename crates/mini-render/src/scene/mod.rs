@@ -21,7 +21,7 @@ pub(crate) use prim::Primitive;
 /// PixelSamples above this a direction are clamped to it.
 pub(crate) const MAX_SAMPLES: u32 = 64;
 
-/// Options (RIB-FACTS §7.1 defaults).
+/// Options (RISpec 3.2 §4.1 Options: the defaults).
 #[derive(Clone, Debug)]
 pub(crate) struct Options {
     pub xres: u32,
@@ -41,13 +41,13 @@ pub(crate) struct Options {
     pub eyesplits: u32,
     /// The ColorSamples n×3 matrix to RGB, when not RGB.
     pub nrgb: Option<Vec<f64>>,
-    /// Shutter open and close (RIB-FACTS §7.1: 0 0, no motion blur).
+    /// Shutter open and close (RISpec 3.2 RiShutter: 0 0 by default, no motion blur).
     pub shutter: (f64, f64),
     /// DepthOfField with a finite fstop; None: a pinhole.
     pub lens: Option<Lens>,
     /// A test setting, `Option "mini-render" "integer lenshalf" [1]`: lens samples on the half x ≥ 0 of the
-    /// aperture only, so the parallax of layers in front of and behind the focal plane shows (RENDER-NOTES
-    /// §4.25 (b)).
+    /// aperture only, so the parallax of layers in front of and behind the focal plane shows (a test
+    /// setting of ours).
     pub lens_half: bool,
     /// The sampling seed (`Settings::seed`; 0 for the usual pattern).
     pub seed: u64,
@@ -64,7 +64,7 @@ impl Default for Options {
             screen: None,
             crop: [0.0, 1.0, 0.0, 1.0],
             projection: Projection::Orthographic,
-            // RI_EPSILON and RI_INFINITY (RIB-FACTS §6.1).
+            // RI_EPSILON and RI_INFINITY (RISpec 3.2 RiClipping's defaults).
             near: 1e-10,
             far: 1e38,
             samples: (2, 2),
@@ -72,7 +72,7 @@ impl Default for Options {
             film: Film::default(),
             displays: Vec::new(),
             jitter: true,
-            // Aqsis and Pixie's default (RENDER-NOTES §1.8).
+            // Aqsis's and Pixie's default (their "limits" "eyesplits" option).
             eyesplits: 10,
             nrgb: None,
             shutter: (0.0, 0.0),
@@ -88,7 +88,7 @@ pub struct Display {
     pub name: String,
     pub ty: String,
     pub channels: Channels,
-    /// The display's own "quantize" [zero one min max] and "dither" (RIB-FACTS §6.1), over Quantize.
+    /// The display's own "quantize" [zero one min max] and "dither" (Display parameters PRMan and Aqsis read), over Quantize.
     pub quantize: Option<Quantize>,
     pub span: Span,
 }

@@ -81,7 +81,7 @@ impl<const K: usize> VarField<K> {
     }
 }
 
-/// Primitive variables of one primitive (RENDER-NOTES §2.1): absent ones come from the attributes.
+/// Primitive variables of one primitive (RISpec 3.2 §5, primitive variables): absent ones come from the attributes.
 #[derive(Clone, Debug)]
 pub(crate) struct Vars {
     pub cs: Option<Box<VarField<3>>>,
@@ -103,15 +103,15 @@ pub(crate) struct Primitive {
     /// det(to_camera) < 0 (for user normals, which keep their direction).
     pub mirrored: bool,
     /// Normals are flipped: the orientation differs from the handedness of the coordinate system
-    /// (RENDER-NOTES §4.19).
+    /// (RISpec 3.2 RiOrientation).
     pub flip: bool,
     pub attrs: Arc<Attributes>,
     pub vars: Vars,
-    /// None for a primitive that does not move over the shutter: the static path (RENDER-NOTES §1.12).
+    /// None for a primitive that does not move over the shutter: the static path (our rule: a still primitive renders as it did before motion blur existed).
     pub motion: Option<Box<Motion>>,
 }
 
-/// How a primitive moves over the shutter (RENDER-NOTES §1.10): keys at increasing times from shutter open to
+/// How a primitive moves over the shutter (RISpec 3.2 RiMotionBegin): keys at increasing times from shutter open to
 /// shutter close (the scene's keys resampled there, so keys outside the shutter clamp), each with its object
 /// to camera transform and, for deformation blur, its own surface. Key 0 is the primitive's `shape` and
 /// `to_camera` (shutter open, where it is shaded).

@@ -1,5 +1,5 @@
 //! Primitives as parametric surfaces over (u, v) in [0, 1]² (`rib_geom::Surface`): each evaluates its
-//! object-space position; the dicer derives tangents and normals from that (RENDER-NOTES §2.1: everything
+//! object-space position; the dicer derives tangents and normals from that (as in REYES, everything
 //! reduces to a patch that can be split and diced). One file per primitive; [`quadric`] builds the seven
 //! quadrics from their requests.
 

@@ -206,7 +206,7 @@ impl State {
         self.patterns.retain(|n| n.0 <= depth);
     }
 
-    /// graphics-state.txt "Transformations": a concatenation applies before the CTM, at every key of a
+    /// RISpec 3.2 §4.3 Transformations: a concatenation applies before the CTM, at every key of a
     /// moving one.
     fn concat(&mut self, m: M4) {
         self.ctm = m.mul(&self.ctm);

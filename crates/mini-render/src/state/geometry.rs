@@ -1,5 +1,5 @@
 //! Primitives from requests: quadrics (built by `crate::shapes::quadric`), polygons (triangulated or as
-//! bilinear quads) and patch meshes, with their primitive variables by class (RIB-FACTS §5.2), and objects
+//! bilinear quads) and patch meshes, with their primitive variables by class (RISpec 3.2 §5, primitive variables), and objects
 //! (ObjectBegin recording, ObjectInstance).
 
 use super::{Object, State};

@@ -1,4 +1,4 @@
-//! Motion blocks (RISpec 3.2 RiMotionBegin; RENDER-NOTES §1.10): each request of a MotionBegin block is a
+//! Motion blocks (RISpec 3.2 RiMotionBegin): each request of a MotionBegin block is a
 //! key at its time. Transformations become moving transformations, primitives deforming ones, Color,
 //! Opacity, Surface, Atmosphere and LightSource moving appearance; at MotionEnd they join the attributes and
 //! primitives, resampled to the shutter.
@@ -14,8 +14,8 @@ use crate::shapes::Maker;
 use rib_ast::{Handle, Request, Span};
 use std::sync::Arc;
 
-/// The value of (time, value) keys at `t`: linearly between the two keys around it (graphics-state.txt
-/// "Motion": parameter values change linearly over the intervals between knots), the first or the last
+/// The value of (time, value) keys at `t`: linearly between the two keys around it (RISpec 3.2
+/// RiMotionBegin: parameter values change linearly over the intervals between knots), the first or the last
 /// outside them.
 fn value_at<T: Clone>(keys: &[(f64, T)], t: f64, lerp: impl Fn(&T, &T, f64) -> T) -> T {
     let times: smallvec::SmallVec<[f64; 8]> = keys.iter().map(|k| k.0).collect();
@@ -49,7 +49,7 @@ impl State {
         });
     }
 
-    /// One request of a motion block (RENDER-NOTES §1.10; graphics-state.txt's table of what may move):
+    /// One request of a motion block (RISpec 3.2 RiMotionBegin and its table of moving commands):
     /// transformations, primitives, Color, Opacity, Surface, Atmosphere and LightSource become keys;
     /// Displacement, Interior, Exterior and AreaLightSource are not supported at all (each key warns as
     /// outside a block); anything else (Projection) takes its first key, with one warning naming it.
@@ -100,7 +100,7 @@ impl State {
                 None
             };
         }
-        // graphics-state.txt "Motion": shader variables change linearly between knots; every key is read
+        // RISpec 3.2 RiMotionBegin: shader variables change linearly between knots; every key is read
         // (its warnings too), the first is the current shader until MotionEnd.
         if let Request::Surface(x) = r {
             let s = self.surface_shader(x, span);
@@ -202,7 +202,7 @@ impl State {
                     None => block,
                 }
             };
-            // RENDER-NOTES §4.24: keys interpolate linearly, so a large rotation between two keys shrinks
+            // Keys interpolate linearly (RISpec 3.2 RiMotionBegin), so a large rotation between two keys shrinks
             // what moves between them (to nothing at 180 degrees): finite, but worth a warning.
             let shrinks = keys.windows(2).any(|w| {
                 let (a, b) = (w[0].1.det3().abs(), w[1].1.det3().abs());
@@ -279,7 +279,7 @@ impl State {
     }
 
     /// The keys of a shader given in a motion block, when they move: every key must name the same shader
-    /// (graphics-state.txt "Motion": only numerical values may be interpolated), else one warning and None
+    /// (RISpec 3.2 RiMotionBegin: only numerical values may be interpolated), else one warning and None
     /// (the first key, already current, stays; the validator reports such a block as E0018, which stops a
     /// `Renderer` before this, so this is the state's own fallback). None too when the keys are all equal or
     /// the shader is not built in.
@@ -362,9 +362,9 @@ impl State {
     }
 
     /// A primitive from its surface keys and transformation keys (one each when static), resampled to the
-    /// shutter: a primitive that does not move over the shutter takes the static path (RENDER-NOTES §1.12);
+    /// shutter: a primitive that does not move over the shutter takes the static path (our rule: it renders as it did before motion blur existed);
     /// Shutter open == close renders the keys at the shutter time, which is t0 when they start there
-    /// (RENDER-NOTES §4.24).
+    /// (our choice).
     pub(super) fn push_prim(
         &mut self,
         shapes: &[(f64, Maker)],
@@ -450,7 +450,7 @@ impl State {
         times.dedup();
         let to_camera: Vec<M4> = times.iter().map(|&t| keys_at(xforms, t)).collect();
         // Values at every key time; those that do not change over the shutter (keys all outside it) are
-        // shaded once, as static ones (RENDER-NOTES §1.12).
+        // shaded once, as static ones (the static path).
         fn over<T: Clone + PartialEq>(
             keys: Option<Arc<[(f64, T)]>>,
             times: &[f64],

@@ -64,7 +64,7 @@ impl State {
                 self.options.far = f(x.far).max(self.options.near);
             }
             Request::PixelSamples(x) => {
-                // Values below 1 clamp to 1 (RENDER-NOTES §1.3).
+                // Values below 1 clamp to 1 (RISpec 3.2 §4.1.2 RiPixelSamples).
                 let (sx, sy) = (x.xsamples.max(1.0), x.ysamples.max(1.0));
                 // More than 64 × 64 samples a pixel would only exhaust memory (our cap).
                 if sx > MAX_SAMPLES as f32 || sy > MAX_SAMPLES as f32 {
@@ -144,7 +144,7 @@ impl State {
             Request::Imager(x) => {
                 let name = x.name.to_string_lossy().into_owned();
                 if name == "background" {
-                    // RIB-FACTS §6.2: Aqsis calls the colour "bgcolor" (RISpec's name UNCONFIRMED); "color"
+                    // Aqsis's shaders/imager/background.sl calls the colour "bgcolor" (RISpec's name UNCONFIRMED); "color"
                     // and "background" are read too, first found wins; white when none is given.
                     let res = ShaderArgs {
                         params: &x.params,
@@ -231,7 +231,7 @@ impl State {
         true
     }
 
-    /// DepthOfField's lens (RENDER-NOTES §1.11, §4.25): None for the pinhole (no fstop, an infinite one, or
+    /// DepthOfField's lens (RISpec 3.2 RiDepthOfField): None for the pinhole (no fstop, an infinite one, or
     /// values the circle of confusion cannot take, each with a warning).
     fn depth_of_field(&mut self, x: &rib_ast::DepthOfField, span: Span) -> Option<Lens> {
         let fstop = f(x.fstop?);
@@ -243,7 +243,7 @@ impl State {
         let bad = if !(fstop > 0.0 && fl > 0.0 && d > 0.0 && fl.is_finite() && d.is_finite()) {
             Some("fstop, focallength and focaldistance must be positive")
         } else if d <= fl {
-            // RENDER-NOTES §4.25: the RISpec multiplier f·D/(D − f) is infinite or negative.
+            // RISpec 3.2 RiDepthOfField: its multiplier f·D/(D − f) is infinite or negative.
             Some("focaldistance must exceed focallength (the circle of confusion is infinite or negative)")
         } else {
             None

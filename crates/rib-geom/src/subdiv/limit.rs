@@ -158,7 +158,7 @@ impl SubdivMesh {
         (u != V3::default()).then_some(u)
     }
 
-    /// The faces whose limit surface is exactly one uniform bicubic B-spline patch (RENDER-NOTES T2:
+    /// The faces whose limit surface is exactly one uniform bicubic B-spline patch (Stam 1998:
     /// regular faces become bicubic B-spline patches): quads that are not holes whose four vertices each
     /// have four quads and four edges around them, none of those edges sharp and no corner tag. The 16
     /// control points are the face's 1-ring, u along corner 0 → 1 and v along corner 0 → 3, u fastest, for
@@ -270,7 +270,7 @@ impl SubdivMesh {
     }
 
     /// Checks per-vertex data of `width` floats each: a whole number of values, at least max(verts) + 1 of
-    /// them (RIB-FACTS §5.2) and at most one per control vertex.
+    /// them (RISpec 3.2 RiSubdivisionMesh) and at most one per control vertex.
     fn check_data(&self, data: &[f64], width: usize, what: &'static str) -> Result<()> {
         let used = self.faces.verts.iter().max().map_or(0, |&m| m + 1);
         if width == 0
@@ -289,7 +289,7 @@ impl SubdivMesh {
 
     /// Refines "vertex" primitive variables (`width` floats per control vertex) by the same rules as "P":
     /// the values at the vertices of [`SubdivMesh::to_quads`]`(levels, limit)`, `width` floats each.
-    /// `data` holds between max(verts) + 1 (RIB-FACTS §5.2) and all the control vertices' values.
+    /// `data` holds between max(verts) + 1 (RISpec 3.2 RiSubdivisionMesh) and all the control vertices' values.
     pub fn refine_vertex_data(
         &self,
         levels: usize,

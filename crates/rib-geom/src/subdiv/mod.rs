@@ -1,6 +1,6 @@
 //! SubdivisionMesh "catmull-clark" with the tags interpolateboundary, crease, corner and hole.
 //!
-//! RIB-FACTS §5.2 "SubdivisionMesh tags": nargs holds (#ints, #floats) per tag, consumed in order.
+//! RISpec 3.2 RiSubdivisionMesh tags: nargs holds (#ints, #floats) per tag, consumed in order.
 //! Rules are Catmull–Clark's, with sharp and semi-sharp creases after DeRose, Kass and Truong (1998):
 //! an edge of sharpness s ≥ 1 splits at its midpoint and its halves get s − 1; 0 < s < 1 blends the smooth
 //! and sharp edge points; a vertex with two sharp edges takes the crease mask (1 6 1)/8, with more (or a
@@ -102,7 +102,7 @@ enum Rule {
 
 impl SubdivMesh {
     /// A SubdivisionMesh from the RIB request: scheme, nverts, verts, tags, nargs, intargs, floatargs and
-    /// "P" (3 floats a vertex; at least max(verts) + 1 vertices, RIB-FACTS §5.2).
+    /// "P" (3 floats a vertex; at least max(verts) + 1 vertices, RISpec 3.2 RiSubdivisionMesh).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         scheme: &str,
@@ -197,7 +197,7 @@ impl SubdivMesh {
         intargs: &[i32],
         floatargs: &[f64],
     ) -> Result<()> {
-        // RIB-FACTS §5.2 "SubdivisionMesh tags": len(nargs) = 2 · ntags.
+        // RISpec 3.2 RiSubdivisionMesh tags: len(nargs) = 2 · ntags.
         if nargs.len() != 2 * tags.len() {
             return Err(GeomError::Count {
                 what: "SubdivisionMesh nargs",

@@ -23,7 +23,7 @@ pub enum TokenKind {
     EncodedName,
     /// A binary float array (0310-0313), a whole bracketed array; its values are in [`Lexer::floats`].
     FloatArray,
-    /// The 0377 byte: the end of a RunProgram stream (RIB-FACTS §8 item 19).
+    /// The 0377 byte: the end of a RunProgram stream (as Aqsis's and Pixie's RunProgram readers take it).
     EndOfStream,
     Error(LexError),
     /// The end of input (never in a [`Token`] from [`Lexer::next`]; the parser's marker).

@@ -82,7 +82,7 @@ impl<R: Read> Parser<R> {
     }
 
     /// The binary counterpart of [`Lexer::number_run`]: a parameter of binary tokens straight from the window
-    /// (RIB-FACTS §2.2), a string reference (0317, 0320) or short string (0220-0237) and then a float array
+    /// (RISpec 3.2 Appendix C.2, Table C.1), a string reference (0317, 0320) or short string (0220-0237) and then a float array
     /// (0310-0313), both whole in the window, without the token round trips. Anything else (ASCII, other
     /// values, a token the window cuts, an undefined reference, a count over the limit) is left to the
     /// general path, which reads the same parameter or reports it.

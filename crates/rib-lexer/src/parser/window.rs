@@ -158,8 +158,8 @@ impl<R: Read> Parser<R> {
         }
     }
 
-    /// A binary request reference (0246) to a defined request of the table, straight from the window (RIB-FACTS
-    /// §2.2): its span and request, consumed. Anything else is left to the token path.
+    /// A binary request reference (0246) to a defined request of the table, straight from the window (RISpec
+    /// 3.2 Appendix C.2): its span and request, consumed. Anything else is left to the token path.
     #[inline(always)]
     pub(super) fn binary_request(&mut self) -> Option<(Span, RequestId)> {
         if self.peeked {
@@ -197,7 +197,7 @@ impl<R: Read> Parser<R> {
     }
 }
 
-/// The values of a binary float array (RIB-FACTS §2.2 0310-0313) at `buf[at]` and the index after it, when
+/// The values of a binary float array (RISpec 3.2 Appendix C.2, 0310-0313) at `buf[at]` and the index after it, when
 /// the whole array is in `buf` and within the size limit (else the token path reads or reports it).
 #[inline(always)]
 pub(super) fn binary_floats(buf: &[u8], at: usize) -> Option<(Vec<f32>, usize)> {
