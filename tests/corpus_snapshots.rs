@@ -7,25 +7,11 @@
 //! A second test checks that the corpus, taken together, uses every request of the request table that has a RIB
 //! binding, plus `ArchiveRecord` (what `#` and `##` comment lines become).
 
+mod common;
+use common::{corpus_files, root};
+
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Every `*.rib` file in `corpus/`, sorted by name.
-fn corpus_files() -> Vec<PathBuf> {
-    let dir = root().join("corpus");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("reading {}: {e}", dir.display()))
-        .map(|entry| entry.expect("corpus entry").path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rib") && p.is_file())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "no .rib files in {}", dir.display());
-    files
-}
+use std::path::Path;
 
 fn stem(path: &Path) -> String {
     path.file_stem()

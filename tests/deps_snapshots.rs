@@ -2,12 +2,10 @@
 //! stdout, stderr) and over every file of `../shared/corpus` (one snapshot, MANIFEST.tsv order), run as a
 //! user runs it from the workspace root, so that paths read `corpus/...`.
 
-use rib_cli::commands::deps;
-use std::path::{Path, PathBuf};
+mod common;
+use common::{corpus_files, root};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use rib_cli::commands::deps;
 
 fn args(file: &str, json: bool) -> deps::Args {
     deps::Args {
@@ -36,16 +34,6 @@ fn deps_text(file: &str, json: bool) -> String {
         String::from_utf8_lossy(&out),
         String::from_utf8_lossy(&err),
     )
-}
-
-fn corpus_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("corpus"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rib") && p.is_file())
-        .collect();
-    files.sort();
-    files
 }
 
 #[test]

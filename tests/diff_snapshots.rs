@@ -10,15 +10,14 @@
 //! Each snapshot holds the exit status, standard output and standard error. Update with
 //! `INSTA_UPDATE=always cargo test -p rib-workspace-tests --test diff_snapshots`, then review.
 
+mod common;
+use common::{corpus_files, root};
+
 use rib_cli::commands::diff::{diff_inputs, Args};
 use rib_cli::commands::fmt;
 use rib_cli::input::Input;
 use rib_cli::ExitStatus;
-use std::path::{Path, PathBuf};
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use std::path::Path;
 
 fn args(json: bool, comments: bool) -> Args {
     Args {
@@ -80,16 +79,6 @@ fn formatted(path: &Path, binary: bool) -> Option<Vec<u8>> {
     };
     let (mut out, mut err) = (Vec::new(), Vec::new());
     (fmt::run(&a, &mut out, &mut err) == ExitStatus::Clean).then_some(out)
-}
-
-fn corpus_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("corpus"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rib") && p.is_file())
-        .collect();
-    files.sort();
-    files
 }
 
 #[test]

@@ -1,13 +1,11 @@
 //! `rib filter` with no filter over every file of `corpus/`: it writes exactly what `rib fmt` writes, with
 //! the same exit status, and (for a file that parses) its output parses back to the input's typed stream.
 
+mod common;
+use common::root;
+
 use rib_ast::Request;
 use rib_cli::commands::{filter, fmt};
-use std::path::Path;
-
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn requests(bytes: &[u8]) -> Vec<Request> {
     rib_lexer::parse_bytes(bytes)

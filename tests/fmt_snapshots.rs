@@ -4,12 +4,10 @@
 //!
 //! Update with `INSTA_UPDATE=always cargo test -p rib-workspace-tests --test fmt_snapshots`, then review.
 
-use rib_cli::commands::fmt::{run, Args, EncodingArg};
-use std::path::{Path, PathBuf};
+mod common;
+use common::{corpus_files, root};
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use rib_cli::commands::fmt::{run, Args, EncodingArg};
 
 /// The real files snapshotted: small ones covering binary, gzip, frames, CSG, curves, subdivision, NURBS
 /// trims, motion, archives and another implementation's dialect.
@@ -75,16 +73,6 @@ fn snapshot(name: &str, relative: &str, failed: &mut Vec<String>) {
     if result.is_err() {
         failed.push(name.to_string());
     }
-}
-
-fn corpus_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("corpus"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "rib") && p.is_file())
-        .collect();
-    files.sort();
-    files
 }
 
 #[test]

@@ -7,12 +7,11 @@
 //!    snapshot: each diagnostic with its code, so a real file that breaks a rule shows which. Every file with
 //!    errors must be listed in `FLAGGED` with the reason its error is real.
 
-use rib_cli::commands::lint::{self, Format, LintOptions};
-use std::path::{Path, PathBuf};
+mod common;
+use common::root;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use rib_cli::commands::lint::{self, Format, LintOptions};
+use std::path::PathBuf;
 
 /// Real files with errors, the codes they give, and why the file is wrong (checked by hand against the spec).
 const FLAGGED: &[(&str, &[&str], &str)] = &[
